@@ -1,0 +1,1 @@
+"""hexopt.features."""

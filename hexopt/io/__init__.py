@@ -1,0 +1,1 @@
+"""Files users keep: problem files, plans, trajectories, reports (all written atomically)."""
