@@ -1,0 +1,279 @@
+"""Options of the whole-body trajectory NLP (the ``[trajopt]`` table of a problem file).
+
+:class:`TrajoptOptions` is frozen and validated at construction; :meth:`TrajoptOptions.from_dict`
+reads the TOML table verbatim and names the offending key of a bad table.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+from hexopt.errors import ConfigError, ProblemFileError
+
+SOLVERS = ("ipopt", "fatrop", "sqpmethod")
+QP_SOLVERS = ("qpoases", "osqp")
+DYNAMICS = ("full",)
+FRICTION_MODELS = ("pyramid", "cone")
+LINEAR_SOLVERS = ("mumps",)
+
+
+@dataclass(frozen=True)
+class CostWeights:
+    """Weights of the NLP's cost terms (each term is a mean over knots, dimensionless).
+
+    Attributes:
+        torque: Joint torques, each normalised by its effort limit.
+        force_rate: Change of each contact force between knots, normalised by ``m·g`` [1/s²·s].
+        joint_velocity: Joint rates normalised by the velocity limit.
+        acceleration: Tangent-space accelerations [(m/s², rad/s²)²] (regularisation).
+        posture: Joint angles minus the standing posture [rad²].
+        body_level: Roll and pitch of the base (``qx² + qy²`` of its quaternion).
+        body_tracking: Base position minus the plan's interpolated body path [m²].
+        swing_tracking: Swing feet minus the plan's swing arc (lift-off → apex → touch-down) [m²].
+
+    """
+
+    torque: float = 1.0
+    force_rate: float = 1e-3
+    joint_velocity: float = 1e-2
+    acceleration: float = 1e-4
+    posture: float = 1e-1
+    body_level: float = 10.0
+    body_tracking: float = 1e2
+    swing_tracking: float = 1e2
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(f"weights.{f.name}", value, "must be a number")
+            if not math.isfinite(value) or value < 0.0:
+                raise ConfigError(f"weights.{f.name}", value, "must be finite and >= 0")
+            object.__setattr__(self, f.name, float(value))
+
+
+@dataclass(frozen=True)
+class TrajoptOptions:
+    """Options of the trajectory NLP.
+
+    Attributes:
+        solver: NLP back-end: ``"ipopt"`` (default, exact Hessian), ``"fatrop"`` or
+            ``"sqpmethod"``.
+        qp_solver: QP solver of ``sqpmethod``: ``"qpoases"`` or ``"osqp"``.
+        linear_solver: IPOPT's sparse linear solver (``"mumps"`` ships in the CasADi wheel).
+        knots_per_phase: Knot intervals per plan phase (>= 2).
+        dynamics: ``"full"``: base rows of the rigid-body inverse dynamics equal the contact
+            wrench at every knot.
+        friction: ``"pyramid"`` (4-sided pyramid inscribed in the cone: linear) or ``"cone"``
+            (exact quadratic cone).
+        mu: Friction coefficient; ``None`` takes the plan's value.
+        min_normal_force: Lower bound of every stance foot's normal force [N].
+        com_margin: Margin of the CoM ground projection inside the stance polygon [m]; a
+            negative value switches the support-polygon constraint off.
+        clearance: Height of swing feet above the terrain away from lift-off and touch-down [m].
+        clearance_ramp: Fraction of a swing (at each end) over which the required clearance
+            ramps linearly from 0 to ``clearance``, in (0, 0.5].
+        clearance_margin: Extra height the NLP asks on top of ``clearance`` to absorb the
+            difference between its smooth B-spline terrain and the bilinear map [m].
+        swing_samples: Extra samples per knot interval where the NLP enforces swing clearance
+            (the verifier samples more densely still).
+        step_height_fraction: Fraction of the plan's step height the mid-swing foot must reach
+            above the higher of lift-off and touch-down, in [0, 1].
+        rest_at_ends: Start at rest (v = 0) and end at rest (v = a = 0).
+        tau_scale: Factor on the URDF effort limits (< 1 tightens them), > 0.
+        velocity_scale: Factor on the URDF joint velocity limits, > 0.
+        weights: Cost weights.
+        max_iter: Iteration limit of the solver.
+        tolerance: Convergence tolerance of the solver (IPOPT ``tol``).
+        constraint_tolerance: Acceptable constraint violation (IPOPT ``constr_viol_tol``).
+        expand: Expand the MX graph to SX before solving (faster evaluations, slower build).
+        print_level: Solver verbosity (0 silent).
+
+    """
+
+    solver: str = "ipopt"
+    qp_solver: str = "qpoases"
+    linear_solver: str = "mumps"
+    knots_per_phase: int = 6
+    dynamics: str = "full"
+    friction: str = "pyramid"
+    mu: float | None = None
+    min_normal_force: float = 1.0
+    com_margin: float = 0.01
+    clearance: float = 0.02
+    clearance_ramp: float = 0.25
+    clearance_margin: float = 0.003
+    swing_samples: int = 2
+    step_height_fraction: float = 0.8
+    rest_at_ends: bool = True
+    tau_scale: float = 1.0
+    velocity_scale: float = 1.0
+    weights: CostWeights = field(default_factory=CostWeights)
+    max_iter: int = 300
+    tolerance: float = 1e-6
+    constraint_tolerance: float = 1e-7
+    expand: bool = True
+    print_level: int = 0
+
+    def __post_init__(self) -> None:
+        _check_types(self)
+        _choice("solver", self.solver, SOLVERS)
+        _choice("qp_solver", self.qp_solver, QP_SOLVERS)
+        _choice("linear_solver", self.linear_solver, LINEAR_SOLVERS)
+        _choice("dynamics", self.dynamics, DYNAMICS)
+        _choice("friction", self.friction, FRICTION_MODELS)
+        _at_least("knots_per_phase", self.knots_per_phase, 2)
+        _at_least("swing_samples", self.swing_samples, 0)
+        _at_least("max_iter", self.max_iter, 1)
+        _at_least("print_level", self.print_level, 0)
+        if self.mu is not None:
+            _positive("mu", self.mu)
+        _nonnegative("min_normal_force", self.min_normal_force)
+        _nonnegative("clearance", self.clearance)
+        _nonnegative("clearance_margin", self.clearance_margin)
+        _positive("tau_scale", self.tau_scale)
+        _positive("velocity_scale", self.velocity_scale)
+        _positive("tolerance", self.tolerance)
+        _positive("constraint_tolerance", self.constraint_tolerance)
+        if not math.isfinite(self.com_margin):
+            raise ConfigError("com_margin", self.com_margin, "must be finite [m]")
+        if not 0.0 < self.clearance_ramp <= 0.5:
+            raise ConfigError("clearance_ramp", self.clearance_ramp, "must be in (0, 0.5]")
+        if not 0.0 <= self.step_height_fraction <= 1.0:
+            raise ConfigError(
+                "step_height_fraction", self.step_height_fraction, "must be in [0, 1]"
+            )
+
+    def with_(self, **changes: Any) -> TrajoptOptions:
+        """Return a copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON/TOML-ready form (``mu = None`` is left out); inverse of :meth:`from_dict`."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "weights":
+                out["weights"] = {w.name: getattr(value, w.name) for w in fields(value)}
+            elif value is not None:
+                out[f.name] = value
+        return out
+
+    @staticmethod
+    def from_dict(table: dict[str, Any], source: str | Path = "<dict>") -> TrajoptOptions:
+        """Options from a ``[trajopt]`` table (a nested ``weights`` table is allowed).
+
+        Args:
+            table: Key/value pairs named as the fields of :class:`TrajoptOptions`.
+            source: The file the table came from, for error messages.
+
+        Raises:
+            ProblemFileError: unknown key, wrong type or out-of-range value (``key`` names it).
+
+        """
+        if not isinstance(table, dict):
+            raise ProblemFileError(source, "[trajopt] must be a table", key="trajopt")
+        known = {f.name for f in fields(TrajoptOptions)}
+        unknown = sorted(set(table) - known)
+        if unknown:
+            raise ProblemFileError(
+                source,
+                f"unknown key trajopt.{unknown[0]}",
+                key=f"trajopt.{unknown[0]}",
+                hint=f"known keys: {', '.join(sorted(known))}",
+            )
+        values = dict(table)
+        if "weights" in values:
+            values["weights"] = _weights_from_dict(values["weights"], source)
+        try:
+            return TrajoptOptions(**values)
+        except ConfigError as error:
+            raise ProblemFileError(
+                source, error.message, key=f"trajopt.{error.field}", hint=error.hint
+            ) from error
+
+
+def _weights_from_dict(table: Any, source: str | Path) -> CostWeights:
+    if isinstance(table, CostWeights):
+        return table
+    if not isinstance(table, dict):
+        raise ProblemFileError(source, "trajopt.weights must be a table", key="trajopt.weights")
+    known = {f.name for f in fields(CostWeights)}
+    unknown = sorted(set(table) - known)
+    if unknown:
+        raise ProblemFileError(
+            source,
+            f"unknown key trajopt.weights.{unknown[0]}",
+            key=f"trajopt.weights.{unknown[0]}",
+            hint=f"known weights: {', '.join(sorted(known))}",
+        )
+    try:
+        return CostWeights(**table)
+    except ConfigError as error:
+        raise ProblemFileError(
+            source, error.message, key=f"trajopt.{error.field}", hint=error.hint
+        ) from error
+
+
+_FIELD_TYPES: dict[str, tuple[type, ...]] = {
+    "solver": (str,),
+    "qp_solver": (str,),
+    "linear_solver": (str,),
+    "knots_per_phase": (int,),
+    "dynamics": (str,),
+    "friction": (str,),
+    "min_normal_force": (int, float),
+    "com_margin": (int, float),
+    "clearance": (int, float),
+    "clearance_ramp": (int, float),
+    "clearance_margin": (int, float),
+    "swing_samples": (int,),
+    "step_height_fraction": (int, float),
+    "rest_at_ends": (bool,),
+    "tau_scale": (int, float),
+    "velocity_scale": (int, float),
+    "weights": (CostWeights,),
+    "max_iter": (int,),
+    "tolerance": (int, float),
+    "constraint_tolerance": (int, float),
+    "expand": (bool,),
+    "print_level": (int,),
+}
+
+
+def _check_types(options: TrajoptOptions) -> None:
+    for name, types in _FIELD_TYPES.items():
+        value = getattr(options, name)
+        wrong_bool = isinstance(value, bool) and bool not in types
+        if wrong_bool or not isinstance(value, types):
+            expected = " or ".join(t.__name__ for t in types)
+            raise ConfigError(name, value, f"must be of type {expected}")
+        if float in types and not isinstance(value, bool):
+            object.__setattr__(options, name, float(value))
+    if options.mu is not None:
+        if isinstance(options.mu, bool) or not isinstance(options.mu, (int, float)):
+            raise ConfigError("mu", options.mu, "must be a number or left out")
+        object.__setattr__(options, "mu", float(options.mu))
+
+
+def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
+    if value not in allowed:
+        raise ConfigError(name, value, "unknown choice", hint=f"one of: {', '.join(allowed)}")
+
+
+def _at_least(name: str, value: int, low: int) -> None:
+    if value < low:
+        raise ConfigError(name, value, f"must be >= {low}")
+
+
+def _positive(name: str, value: float) -> None:
+    if not math.isfinite(value) or value <= 0.0:
+        raise ConfigError(name, value, "must be finite and > 0")
+
+
+def _nonnegative(name: str, value: float) -> None:
+    if not math.isfinite(value) or value < 0.0:
+        raise ConfigError(name, value, "must be finite and >= 0")
