@@ -26,6 +26,7 @@ class HeightMap:
         resolution: Grid spacing [m/cell], > 0.
         origin: World ``(x, y)`` [m] of grid point ``(iy, ix) = (0, 0)``.
         name: Where the map came from (generator and parameters, or file), for reports.
+
     """
 
     heights: NDArray[np.float64]
@@ -106,6 +107,7 @@ class HeightMap:
 
         Raises:
             OutOfMapError: a point is outside the map.
+
         """
         self._check_inside(x, y)
         ix = np.rint((np.asarray(x, dtype=float) - self.origin[0]) / self.resolution)
@@ -126,6 +128,7 @@ class HeightMap:
 
         Raises:
             OutOfMapError: a point is outside the map.
+
         """
         (ix, iy, fx, fy), h = self._bilinear_cell(x, y)
         return (
@@ -139,12 +142,16 @@ class HeightMap:
         """Gradient ``(dh/dx, dh/dy)`` [m/m] of the bilinear surface at ``(x, y)`` [m]."""
         (ix, iy, fx, fy), h = self._bilinear_cell(x, y)
         r = self.resolution
-        dhdx = ((h[iy, ix + 1] - h[iy, ix]) * (1 - fy) + (h[iy + 1, ix + 1] - h[iy + 1, ix]) * fy) / r
-        dhdy = ((h[iy + 1, ix] - h[iy, ix]) * (1 - fx) + (h[iy + 1, ix + 1] - h[iy, ix + 1]) * fx) / r
+        dhdx = (
+            (h[iy, ix + 1] - h[iy, ix]) * (1 - fy) + (h[iy + 1, ix + 1] - h[iy + 1, ix]) * fy
+        ) / r
+        dhdy = (
+            (h[iy + 1, ix] - h[iy, ix]) * (1 - fx) + (h[iy + 1, ix + 1] - h[iy, ix + 1]) * fx
+        ) / r
         return dhdx, dhdy
 
     def normal(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        """Unit upward surface normal ``[..., 3]`` at ``(x, y)`` [m]."""
+        """Return the unit upward surface normal ``[..., 3]`` at ``(x, y)`` [m]."""
         dhdx, dhdy = self.gradient(x, y)
         n = np.stack([-dhdx, -dhdy, np.ones_like(dhdx)], axis=-1)
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
@@ -167,7 +174,7 @@ class HeightMap:
     # --- CasADi ------------------------------------------------------------------------------
 
     def casadi_interpolant(self, method: str = "bspline") -> Any:
-        """A CasADi function ``h(x, y)`` [m] of the heights, for NLP constraints.
+        """Build a CasADi function ``h(x, y)`` [m] of the heights, for NLP constraints.
 
         ``method`` is ``"bspline"`` (C², smooth derivatives; the default for optimisation) or
         ``"linear"`` (the bilinear surface of :meth:`height`). The function is cached per method.
@@ -189,5 +196,5 @@ class HeightMap:
         return self._cache[key]
 
     def with_heights(self, heights: ArrayLike, name: str | None = None) -> HeightMap:
-        """A map on the same grid with other heights."""
+        """Return a map on the same grid with other heights."""
         return HeightMap(heights, self.resolution, self.origin, self.name if name is None else name)
