@@ -1,0 +1,137 @@
+"""Tests of the foothold oracle on hand-made patches whose answer is obvious."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from hexopt.errors import ConfigError, TerrainError
+from hexopt.learning.oracle import OracleConfig, evaluate_patches, oracle_cost, oracle_labels
+
+RES = 0.01
+_C = (np.arange(11) - 5) * RES
+Y, X = np.meshgrid(_C, _C, indexing="ij")
+R = np.hypot(X, Y)
+
+
+def slope(deg: float) -> np.ndarray:
+    return np.tan(np.radians(deg)) * X
+
+
+FLAT = np.zeros((11, 11))
+GOOD = {
+    "flat": FLAT,
+    "gentle slope 5°": slope(5.0),
+    "shallow indentation": np.where(R < 0.016, -0.003, 0.0),
+    "smooth bowl": -0.004 * np.clip(1 - (R / 0.04) ** 2, 0, None),
+}
+BAD = {
+    "steep slope 30°": slope(30.0),
+    "dome": 0.02 * np.exp(-((R / 0.02) ** 2)),
+    "peak": np.where(R < 0.006, 0.03, 0.0),
+    "narrow deep hole": np.where(R < 0.016, -0.04, 0.0),
+    "step edge": np.where(X > 0, 0.05, 0.0),
+    "narrow deep groove": np.where(np.abs(X) < 0.012, -0.03, 0.0),
+}
+
+
+@pytest.mark.parametrize("name", GOOD)
+def test_obvious_good_patches_are_good(name):
+    """Flat ground, gentle slopes and small indentations are good footholds."""
+    assert oracle_labels(GOOD[name], RES)[0] == 1
+
+
+@pytest.mark.parametrize("name", BAD)
+def test_obvious_bad_patches_are_bad(name):
+    """Steep slopes, domes, peaks, step edges and narrow deep holes are bad footholds."""
+    assert oracle_labels(BAD[name], RES)[0] == -1
+
+
+def test_each_bad_patch_fails_for_the_physical_reason():
+    """Slopes slip, narrow deep holes get the foot stuck, peaks stand the foot above the ground."""
+    stack = np.stack([BAD["steep slope 30°"], BAD["narrow deep hole"], BAD["peak"]])
+    result = evaluate_patches(stack, RES)
+    assert result.slip[0] > 1 and result.stuck[0] < 1 and result.peak[0] < 1
+    assert result.stuck[1] > 1 and result.slip[1] < 1
+    assert result.peak[2] > 1 and result.sinkage[2] < 0
+
+
+def test_small_indentation_is_preferred_to_flat_ground():
+    """A shallow indentation holds the foot sideways, so it costs less than flat ground."""
+    costs = oracle_cost(np.stack([FLAT, GOOD["shallow indentation"], GOOD["smooth bowl"]]), RES)
+    assert costs[1] < costs[0] and costs[2] < costs[0]
+
+
+def test_wide_shallow_hole_does_not_trap_the_foot_but_a_narrow_deep_one_does():
+    """The stuck risk needs a hole narrower than the foot and deeper than stuck_depth."""
+    wide = np.where(R < 0.045, -0.03, 0.0)
+    result = evaluate_patches(np.stack([wide, BAD["narrow deep hole"]]), RES)
+    assert result.stuck[0] < 1 < result.stuck[1]
+
+
+def test_cost_is_half_exactly_at_the_label_boundary():
+    """cost > 0.5 if and only if the label is bad; costs lie in [0, 1)."""
+    patches = np.stack([slope(a) for a in np.linspace(0, 40, 41)])
+    result = evaluate_patches(patches, RES)
+    assert np.all((result.cost > 0.5) == (result.label == -1))
+    assert np.all((result.cost >= 0) & (result.cost < 1))
+
+
+def test_cost_grows_with_slope():
+    """On planes the cost is non-decreasing in the slope angle."""
+    costs = oracle_cost(np.stack([slope(a) for a in np.linspace(0, 45, 46)]), RES)
+    assert np.all(np.diff(costs) >= -1e-9)
+
+
+def test_more_friction_makes_more_slopes_good():
+    """Raising μ never turns a good slope bad, and turns some bad slopes good."""
+    patches = np.stack([slope(a) for a in np.linspace(0, 40, 41)])
+    low = oracle_labels(patches, RES, OracleConfig(mu=0.6))
+    high = oracle_labels(patches, RES, OracleConfig(mu=1.2))
+    assert np.all(high >= low) and np.any(high > low)
+
+
+@given(
+    offset=st.floats(-1.0, 1.0),
+    k=st.integers(0, 3),
+    seed=st.integers(0, 2**16),
+)
+def test_oracle_is_invariant_to_height_offset_and_quarter_turns(offset, k, seed):
+    """Adding a constant height or rotating the patch by 90° does not change the verdict."""
+    patch = np.random.default_rng(seed).normal(0.0, 0.004, (11, 11))
+    base = evaluate_patches(patch, RES)
+    moved = evaluate_patches(np.rot90(patch, k) + offset, RES)
+    np.testing.assert_allclose(moved.cost, base.cost, atol=1e-6)
+
+
+def test_oracle_is_deterministic_and_chunking_does_not_matter():
+    """The same patches give the same costs, whatever the chunk size."""
+    patches = np.random.default_rng(3).normal(0.0, 0.005, (50, 11, 11))
+    a = evaluate_patches(patches, RES).cost
+    b = evaluate_patches(patches, RES, chunk=7).cost
+    np.testing.assert_array_equal(a, b)
+
+
+def test_config_defaults_match_the_robot_description():
+    """The default foot radius and μ are the Snake Monster's, read from the robot description."""
+    robot_module = pytest.importorskip("hexopt.robot")
+    if not hasattr(robot_module, "load_robot"):
+        pytest.skip("hexopt.robot.load_robot is not available yet")
+    robot = robot_module.load_robot("snake_monster")
+    config = OracleConfig.for_robot(robot)
+    assert config.foot_radius == pytest.approx(OracleConfig().foot_radius)
+    assert config.mu == pytest.approx(OracleConfig().mu)
+
+
+def test_bad_config_and_bad_patches_raise_clear_errors():
+    """Invalid parameters, even-sized or NaN patches and too-small patches are hexopt errors."""
+    with pytest.raises(ConfigError, match="mu"):
+        OracleConfig(mu=-1.0)
+    with pytest.raises(ConfigError, match="friction_safety"):
+        OracleConfig(friction_safety=0.5)
+    with pytest.raises(TerrainError, match="odd"):
+        evaluate_patches(np.zeros((3, 10, 10)), RES)
+    with pytest.raises(TerrainError, match="NaN"):
+        evaluate_patches(np.full((11, 11), np.nan), RES)
+    with pytest.raises(ConfigError, match="larger patch"):
+        evaluate_patches(np.zeros((5, 5)), RES)
