@@ -1,0 +1,123 @@
+"""Planner options: the ``[planner]`` table of a problem file, validated at construction."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from hexopt.errors import ConfigError
+from hexopt.gait.options import options_from_table
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Options of the footstep search (beam search over body-pose lattice × footholds).
+
+    Attributes:
+        beam_width: Nodes kept per search layer (one layer per gait phase); 1 is greedy.
+        max_phases: Give up after this many phases [-].
+        stall_phases: Give up when the best distance to the goal has not shrunk by 1 cm for
+            this many phases (a dead end, not a loop).
+        stride: Longest horizontal foot displacement of one step [m]; ``None`` takes 80 % of
+            the reachable region's length along x. The body advances at most
+            ``stride / n_phases`` per phase.
+        advance_fractions: Body advances per phase tried, as fractions of the largest one.
+        lateral_offsets: Sideways body offsets per phase tried, as fractions of the largest
+            advance.
+        max_turn: Largest yaw change per phase [rad].
+        candidates_per_leg: Best footholds kept per swing leg and body pose before combining.
+        nms_radius: Non-maximum-suppression radius of foothold candidates [m].
+        max_foothold_cost: Cells costlier than this are never stepped on (cost map in [0, 1]).
+        edge_margin: Extra distance [m] candidates keep from the invalid border of the cost map.
+        stability_margin: Least distance [m] of the centre of mass inside every support polygon.
+        min_foot_distance: Least horizontal distance [m] between any two feet.
+        max_step_height: Largest height change [m] of one foot in one step.
+        body_height: Body height above the mean foothold height [m]; ``None`` takes the
+            robot's standing height.
+        w_foothold: Weight of the cost-map value of each new foothold.
+        w_stability: Weight of ``max(0, 2·stability_margin - margin) / stability_margin``.
+        w_nominal: Weight of the squared distance of a new foothold from the leg's nominal
+            foothold, per (stride/2)².
+        w_phase: Cost of one phase (effort: fewer, longer steps are cheaper).
+        w_turn: Weight of a yaw change [1/rad].
+        refine_body: Refine every body pose with the OSQP body QP after the search.
+        reach_resolution: Cell size of the reachable-region grids [m].
+
+    """
+
+    beam_width: int = 4
+    max_phases: int = 400
+    stall_phases: int = 12
+    stride: float | None = None
+    advance_fractions: tuple[float, ...] = (1.0, 0.6, 0.3)
+    lateral_offsets: tuple[float, ...] = (0.0, -0.5, 0.5)
+    max_turn: float = 0.15
+    candidates_per_leg: int = 3
+    nms_radius: float = 0.03
+    max_foothold_cost: float = 0.6
+    edge_margin: float = 0.0
+    stability_margin: float = 0.02
+    min_foot_distance: float = 0.08
+    max_step_height: float = 0.12
+    body_height: float | None = None
+    w_foothold: float = 4.0
+    w_stability: float = 1.0
+    w_nominal: float = 0.5
+    w_phase: float = 1.0
+    w_turn: float = 1.0
+    refine_body: bool = True
+    reach_resolution: float = 0.01
+
+    def __post_init__(self) -> None:
+        for name in ("beam_width", "max_phases", "stall_phases", "candidates_per_leg"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError(f"planner.{name}", value, "must be a positive integer")
+        positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
+        nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
+        nonneg += ["w_nominal", "w_phase", "w_turn"]
+        for name in positive + nonneg + ["stride", "body_height"]:
+            value = getattr(self, name)
+            if value is None and name in ("stride", "body_height"):
+                continue
+            if not _number(value):
+                raise ConfigError(f"planner.{name}", value, "must be a finite number")
+            if name in nonneg and value < 0 or name not in nonneg and value <= 0:
+                raise ConfigError(
+                    f"planner.{name}", value, "must be " + (">= 0" if name in nonneg else "> 0")
+                )
+        if not (_number(self.max_foothold_cost) and 0.0 <= self.max_foothold_cost <= 1.0):
+            raise ConfigError(
+                "planner.max_foothold_cost", self.max_foothold_cost, "must be in [0, 1]"
+            )
+        for name in ("advance_fractions", "lateral_offsets"):
+            value = getattr(self, name)
+            if not isinstance(value, tuple) or not value or not all(map(_number, value)):
+                raise ConfigError(f"planner.{name}", value, "must be a non-empty list of numbers")
+        if not all(0.0 <= a <= 1.0 for a in self.advance_fractions):
+            raise ConfigError(
+                "planner.advance_fractions", self.advance_fractions, "must lie in [0, 1]"
+            )
+        if not isinstance(self.refine_body, bool):
+            raise ConfigError("planner.refine_body", self.refine_body, "must be true or false")
+
+    @staticmethod
+    def from_dict(table: dict[str, Any], source: str | Path = "<planner>") -> PlannerOptions:
+        """Options from a problem file's ``[planner]`` table.
+
+        Raises:
+            ProblemFileError: unknown key, wrong type or value out of range.
+
+        """
+        return options_from_table(PlannerOptions, table, source, "planner")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON/TOML-ready form (``None`` fields left out)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in out.items() if v is not None}
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
