@@ -32,7 +32,7 @@ def write(tmp_path, text, name="p.toml"):
 
 
 def test_every_required_problem_is_shipped():
-    """problems/ ships flat, rough, stairs, stepping stones, gap, slope, rubble, default, real DEM."""
+    """problems/ ships flat, rough, stairs, stepping stones, gap, slope, rubble, default, DEM."""
     names = {p.stem for p in SHIPPED}
     required = {"flat", "rough", "stairs", "stepping_stones", "gap", "slope", "rubble"}
     assert required | {"default", "real_dem"} <= names

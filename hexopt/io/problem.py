@@ -130,7 +130,7 @@ class Problem:
             ) from error
 
     def with_terrain_file(self, path: str | Path) -> Problem:
-        """The same problem on the terrain file ``path`` (relative to the working directory)."""
+        """Return the same problem on the terrain file ``path`` (relative to the working dir)."""
         return replace(self, terrain=TerrainSpec({"file": str(Path(path).resolve())}, Path(".")))
 
 
