@@ -80,12 +80,31 @@ def _names(value: Any) -> tuple[str, ...]:
     return tuple(str(v) for v in np.asarray(value).reshape(-1))
 
 
+def _flatten_trajectory(trajectory: Any) -> dict[str, Any]:
+    """Flatten a :class:`hexopt.io.trajectory_file.Trajectory` into the file-format names."""
+    flat: dict[str, Any] = {}
+    for name in ("t", "q", "v", "a", "tau", "forces", "contact", "feet", "com", "footholds"):
+        flat[name] = getattr(trajectory.knots, name, None)
+        flat[f"dense_{name}"] = getattr(trajectory.dense, name, None)
+    terrain = trajectory.terrain
+    flat.update(
+        joint_names=trajectory.joint_names,
+        foot_names=trajectory.foot_names,
+        mu=trajectory.mu,
+        terrain_heights=terrain.heights,
+        terrain_resolution=terrain.resolution,
+        terrain_origin=terrain.origin,
+    )
+    return {k: v for k, v in flat.items() if v is not None}
+
+
 def trajectory_data(source: Any, *, dense: bool = False) -> TrajectoryData:
     """Read the arrays of a trajectory for plotting.
 
     Args:
-        source: Path of a ``trajectory.npz``, a mapping of its arrays, an object with the same
-            attribute names (e.g. an optimiser result), or a :class:`TrajectoryData`.
+        source: Path of a ``trajectory.npz``, a mapping of its arrays, a
+            :class:`hexopt.io.trajectory_file.Trajectory`, an object with the file's names as
+            attributes, or a :class:`TrajectoryData`.
         dense: Use the ``dense_`` resampled copy when the source has one.
 
     Raises:
@@ -102,6 +121,8 @@ def trajectory_data(source: Any, *, dense: bool = False) -> TrajectoryData:
         with np.load(path, allow_pickle=False) as npz:
             source = {name: npz[name] for name in npz.files}
         label = str(path)
+    if hasattr(source, "knots") and hasattr(source, "dense"):
+        source = _flatten_trajectory(source)
     get = _getter(source)
     prefix = "dense_" if dense and get("dense_t") is not None else ""
 

@@ -1,0 +1,35 @@
+"""Run a problem end to end: terrain → cost map → footsteps → trajectory NLP → verification.
+
+:func:`run_problem` is what ``hexopt plan`` calls; :func:`customise_problem` applies the
+command line's overrides (``--terrain``, ``--goal``, ``--out``).
+"""
+
+from hexopt.pipeline.outputs import OUTPUT_FILES, prepare_output, publish, staging_dir
+from hexopt.pipeline.report import StageTime, count_steps, run_report, run_summary
+from hexopt.pipeline.run import (
+    PICTURE_LEVELS,
+    PipelineResult,
+    check_endpoints,
+    customise_problem,
+    format_summary,
+    robot_footprint,
+    run_problem,
+)
+
+__all__ = [
+    "OUTPUT_FILES",
+    "PICTURE_LEVELS",
+    "PipelineResult",
+    "StageTime",
+    "check_endpoints",
+    "count_steps",
+    "customise_problem",
+    "format_summary",
+    "prepare_output",
+    "publish",
+    "robot_footprint",
+    "run_problem",
+    "run_report",
+    "run_summary",
+    "staging_dir",
+]

@@ -1,0 +1,127 @@
+"""The facts of a run: the summary ``hexopt plan`` prints and the ``report.json`` it writes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hexopt.io.problem import Problem
+
+REPORT_FORMAT = "hexopt-plan-report/1"
+
+
+@dataclass(frozen=True)
+class StageTime:
+    """Wall time of one stage [s] and a one-line note of what it produced."""
+
+    name: str
+    seconds: float
+    note: str = ""
+
+
+def count_steps(plan: Any) -> int:
+    """Count the footholds a plan places (one per swing leg per phase)."""
+    return int(sum(len(phase.swing_legs) for phase in plan.phases))
+
+
+def solver_facts(result: Any) -> dict[str, Any]:
+    """Collect the scalar solver statistics of a result (name, status, iterations, times)."""
+    facts: dict[str, Any] = {}
+    for name in (
+        "solver",
+        "status",
+        "converged",
+        "iterations",
+        "objective",
+        "build_time",
+        "solve_time",
+    ):
+        value = getattr(result, name, None)
+        if isinstance(value, (bool, int, float, str, np.generic)):
+            facts[name] = value.item() if isinstance(value, np.generic) else value
+    return facts
+
+
+def json_safe(value: Any) -> Any:
+    """``value`` with everything JSON cannot hold turned into numbers, lists or strings."""
+    if isinstance(value, dict):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return json_safe(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)
+
+
+def run_summary(
+    problem: Problem,
+    terrain: Any,
+    robot: Any,
+    plan: Any,
+    facts: dict[str, Any],
+    converged: bool,
+    verified: bool,
+) -> dict[str, Any]:
+    """Summarise a run: route, distance [m], phases, steps, walking time [s], solver, verdict."""
+    start = np.array([problem.start.x, problem.start.y])
+    goal = np.array([problem.goal.x, problem.goal.y])
+    end = np.array(plan.phases[-1].body.position[:2]) if plan.phases else start
+    verdict = (
+        "verified"
+        if converged and verified
+        else ("not-converged" if not converged else "verification-failed")
+    )
+    return {
+        "problem": problem.name,
+        "robot": robot.name,
+        "terrain": terrain.name,
+        "start": start.tolist(),
+        "goal": goal.tolist(),
+        "distance": float(np.linalg.norm(goal - start)),
+        "distance_travelled": float(np.linalg.norm(end - start)),
+        "phases": len(plan.phases),
+        "steps": count_steps(plan),
+        "duration": float(plan.duration),
+        "solver": facts,
+        "converged": converged,
+        "verified": verified,
+        "verdict": verdict,
+    }
+
+
+def run_report(
+    problem: Problem,
+    summary: dict[str, Any],
+    stages: list[StageTime],
+    facts: dict[str, Any],
+    result: Any,
+    report: Any,
+) -> dict[str, Any]:
+    """Build ``report.json``: summary, stage times [s], solver facts, every check, machine."""
+    from hexopt.benchmarking import machine_facts
+
+    details = result.to_dict() if hasattr(result, "to_dict") else {}
+    return json_safe(
+        {
+            "format": REPORT_FORMAT,
+            "problem": {
+                "name": problem.name,
+                "path": str(problem.path),
+                "description": problem.description,
+            },
+            "summary": summary,
+            "stages": [{"name": s.name, "seconds": s.seconds, "note": s.note} for s in stages],
+            "solver": {**details, **facts},
+            "verification": report.to_dict() if report is not None else None,
+            "machine": machine_facts(),
+        }
+    )

@@ -1,0 +1,340 @@
+"""Run a problem end to end: terrain → cost map → footsteps → trajectory NLP → verification.
+
+:func:`run_problem` is what ``hexopt plan`` calls. Every stage is a plain call into its package;
+this module only sequences them, times them, checks the inputs that would otherwise fail deep
+inside a stage (start or goal off the map), and writes the outputs so that nothing is ever
+half-written: everything goes to a temporary folder next to the output folder and is moved into
+place at the end. A trajectory that did not converge or failed verification is written as
+``trajectory.rejected.npz`` (never ``trajectory.npz``) next to a report saying why.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexopt.errors import ConfigError, TerrainError
+from hexopt.io.atomic import write_json_atomic
+from hexopt.io.problem import GoalRegion, Problem
+from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
+from hexopt.pipeline.report import (
+    StageTime,
+    count_steps,
+    run_report,
+    run_summary,
+    solver_facts,
+)
+
+PICTURE_LEVELS = ("all", "static", "none")
+
+
+@dataclass(frozen=True)
+class PipelineResult:
+    """Everything one run produced.
+
+    Attributes:
+        problem: The problem as run (after ``--terrain``/``--goal`` overrides).
+        out_dir: Folder the files were written to.
+        files: Names of the files written, inside ``out_dir``.
+        stages: Time of each stage, in order.
+        converged: The trajectory NLP converged.
+        verified: The written trajectory passed every verification check.
+        summary: The facts printed by ``hexopt plan`` (distance, steps, solver, verdict).
+        plan: The footstep plan.
+        trajopt: The optimiser's result object.
+        verification: The verification report (None when the NLP produced no trajectory).
+
+    """
+
+    problem: Problem
+    out_dir: Path
+    files: tuple[str, ...]
+    stages: tuple[StageTime, ...]
+    converged: bool
+    verified: bool
+    summary: dict[str, Any]
+    plan: Any = None
+    trajopt: Any = None
+    verification: Any = None
+
+    @property
+    def ok(self) -> bool:
+        """Converged and verified: the only outcome ``hexopt plan`` exits 0 for."""
+        return self.converged and self.verified
+
+    @property
+    def verdict(self) -> str:
+        """One word of the outcome: ``verified``, ``not-converged`` or ``verification-failed``."""
+        if not self.converged:
+            return "not-converged"
+        return "verified" if self.verified else "verification-failed"
+
+
+@dataclass
+class _Clock:
+    """Times stages and reports them on ``echo``."""
+
+    echo: Callable[[str], None]
+    total: int
+    stages: list[StageTime] = field(default_factory=list)
+
+    @contextmanager
+    def stage(self, name: str) -> Iterator[dict[str, str]]:
+        note: dict[str, str] = {"note": ""}
+        self.echo(f"[{len(self.stages) + 1}/{self.total}] {name} ...")
+        start = time.perf_counter()
+        yield note
+        seconds = time.perf_counter() - start
+        self.stages.append(StageTime(name, seconds, note["note"]))
+        extra = f"  {note['note']}" if note["note"] else ""
+        self.echo(f"      {name} done in {seconds:.2f} s{extra}")
+
+
+# --- problem overrides and input checks --------------------------------------------------------
+
+
+def customise_problem(
+    problem: Problem,
+    *,
+    terrain_file: str | Path | None = None,
+    terrain_options: dict[str, Any] | None = None,
+    goal: tuple[float, float] | None = None,
+    out_dir: str | Path | None = None,
+) -> Problem:
+    """Apply the command line's overrides to a problem.
+
+    Args:
+        problem: The problem file's content.
+        terrain_file: A terrain file (``.npz``, ``.npy``, grayscale image) replacing
+            ``[terrain]``; relative to the working directory.
+        terrain_options: ``resolution`` [m/cell], ``height_range`` [m] and ``origin`` [m] for
+            files that do not carry them (``.npy``, images).
+        goal: New goal centre (x, y) [m]; the tolerance of the file is kept.
+        out_dir: New output folder.
+
+    Raises:
+        ConfigError: ``goal`` is not two finite numbers.
+
+    """
+    if terrain_file is not None:
+        problem = problem.with_terrain_file(terrain_file)
+        if terrain_options:
+            table = dict(problem.terrain.table) | {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in terrain_options.items()
+                if v is not None
+            }
+            problem = replace(problem, terrain=replace(problem.terrain, table=table))
+    if goal is not None:
+        gx, gy = (float(v) for v in goal)
+        if not (math.isfinite(gx) and math.isfinite(gy)):
+            raise ConfigError("goal", goal, "must be two finite numbers X Y [m]")
+        problem = replace(problem, goal=GoalRegion(gx, gy, problem.goal.tolerance, None))
+    if out_dir is not None:
+        problem = replace(problem, output_dir=Path(out_dir))
+    return problem
+
+
+def robot_footprint(robot: Any) -> float:
+    """Horizontal radius [m] of the standing robot: farthest nominal foot from the base."""
+    feet = np.asarray(robot.nominal_feet_in_base(), dtype=float)
+    return float(np.max(np.linalg.norm(feet[:, :2], axis=1)))
+
+
+def check_endpoints(terrain: Any, problem: Problem, margin: float) -> None:
+    """Fail early, with the reason, when start or goal cannot be stood on.
+
+    Both the start and the goal centre must lie at least ``margin`` [m] (the robot's
+    footprint) inside the map, so every foot of the standing robot is on the map.
+
+    Raises:
+        TerrainError: a point is off the map or too close to its edge; the message names the
+            point, the map's extent and the margin needed.
+
+    """
+    x0, x1, y0, y1 = terrain.extent
+    points = {"start": (problem.start.x, problem.start.y), "goal": (problem.goal.x, problem.goal.y)}
+    for label, (x, y) in points.items():
+        if not bool(terrain.contains(x, y, margin=margin)):
+            where = "off the map" if not bool(terrain.contains(x, y)) else "too close to its edge"
+            raise TerrainError(
+                f"the {label} ({x:.3f}, {y:.3f}) m is {where}: the terrain covers "
+                f"x in [{x0:.3f}, {x1:.3f}] m, y in [{y0:.3f}, {y1:.3f}] m and the robot "
+                f"needs {margin:.3f} m around it",
+                hint=f"move the {label} inside x in [{x0 + margin:.3f}, {x1 - margin:.3f}], "
+                f"y in [{y0 + margin:.3f}, {y1 - margin:.3f}] (--goal X Y) or use a larger map",
+            )
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def run_problem(
+    problem: Problem,
+    *,
+    pictures: str = "all",
+    progress: bool = True,
+    echo: Callable[[str], None] | None = None,
+) -> PipelineResult:
+    """Solve ``problem`` end to end and write its outputs to ``problem.output_dir``.
+
+    Files: ``plan.json``, ``report.json``, ``costmap.npz``, ``terrain.npz``, the trajectory
+    (``trajectory.npz`` when it converged and verified, else ``trajectory.rejected.npz``) and
+    the pictures (``top_view.png``, ``joints.png``, ``forces.png``, ``body.png`` and, with
+    ``pictures="all"``, ``walk.gif`` and ``view3d.html``).
+
+    Args:
+        problem: A loaded problem (:func:`hexopt.io.problem.load_problem`, then
+            :func:`customise_problem` for command-line overrides).
+        pictures: ``"all"``, ``"static"`` (PNG only) or ``"none"``.
+        progress: Show progress bars of the long stages.
+        echo: Where stage lines go (default: stderr).
+
+    Raises:
+        OutputError: the output folder cannot be written (checked before any work).
+        TerrainError: start or goal off the map.
+        PlanningError: the footstep search found no way to the goal.
+        HexoptError: any stage's input error.
+
+    """
+    if pictures not in PICTURE_LEVELS:
+        raise ConfigError("pictures", pictures, f"must be one of {', '.join(PICTURE_LEVELS)}")
+    out_dir = prepare_output(problem.output_dir)
+    from hexopt.io.trajectory_file import write_trajectory
+    from hexopt.learning import compute_costmap
+    from hexopt.robot import load_robot
+    from hexopt.terrain import save_terrain
+    from hexopt.trajopt import optimize_plan
+    from hexopt.verify import verify_trajectory
+    from hexopt.viz.gallery import render_pictures
+
+    say = echo or _stderr
+    clock = _Clock(say, total=7 if pictures != "none" else 6)
+    with clock.stage("terrain") as note:
+        terrain = problem.build_terrain()
+        note["note"] = f"{terrain.nx} x {terrain.ny} cells at {terrain.resolution * 100:g} cm"
+    with clock.stage("robot") as note:
+        robot = load_robot(problem.robot.spec)
+        check_endpoints(terrain, problem, robot_footprint(robot))
+        note["note"] = f"{robot.name}: {len(robot.leg_names)} legs, {robot.mass:.1f} kg"
+    with clock.stage("cost map") as note:
+        costmap = compute_costmap(terrain, model=problem.costmap_model)
+        note["note"] = f"model {problem.costmap_model}"
+    with clock.stage("footsteps") as note:
+        plan = _plan_footsteps(problem, terrain, costmap, robot, progress)
+        note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
+    with clock.stage("trajectory NLP") as note:
+        result = optimize_plan(plan, terrain, robot, problem.trajopt)
+        facts = solver_facts(result)
+        converged = bool(getattr(result, "converged", False))
+        note["note"] = (
+            f"{facts.get('solver', '')} {facts.get('status', '')}, "
+            f"{facts.get('iterations', '?')} iterations"
+        ).strip()
+    trajectory = getattr(result, "trajectory", None)
+    with clock.stage("verification") as note:
+        report = None
+        if trajectory is not None:
+            report = verify_trajectory(trajectory, robot=robot)
+            failed = [c.name for c in report.failed]
+            note["note"] = "all checks passed" if report.passed else f"FAILED: {', '.join(failed)}"
+        else:
+            note["note"] = "skipped: the optimiser returned no trajectory"
+    verified = bool(report is not None and report.passed)
+    with staging_dir(out_dir) as staged:
+        plan.save(staged / "plan.json")
+        costmap.save(staged / "costmap.npz")
+        save_terrain(terrain, staged / "terrain.npz")
+        if trajectory is not None:
+            name = "trajectory.npz" if converged and verified else "trajectory.rejected.npz"
+            write_trajectory(staged / name, trajectory)
+        if pictures != "none":
+            with clock.stage("pictures") as note:
+                made = render_pictures(
+                    staged,
+                    terrain,
+                    costmap,
+                    plan,
+                    trajectory,
+                    robot,
+                    problem,
+                    animated=pictures == "all",
+                    progress=progress,
+                )
+                note["note"] = ", ".join(made)
+        summary = run_summary(problem, terrain, robot, plan, facts, converged, verified)
+        write_json_atomic(
+            staged / "report.json",
+            run_report(problem, summary, clock.stages, facts, result, report),
+        )
+        files = publish(staged, out_dir)
+    return PipelineResult(
+        problem,
+        out_dir,
+        files,
+        tuple(clock.stages),
+        converged,
+        verified,
+        summary,
+        plan,
+        result,
+        report,
+    )
+
+
+def _plan_footsteps(
+    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool
+) -> Any:
+    """Call the footstep search with the problem's start, goal, gait and planner options."""
+    from hexopt.footsteps import plan_footsteps
+
+    return plan_footsteps(
+        terrain,
+        costmap,
+        robot,
+        start=problem.start,
+        goal=problem.goal,
+        gait=problem.gait,
+        options=problem.planner,
+        progress=progress,
+    )
+
+
+def format_summary(result: PipelineResult) -> str:
+    """Format the one-screen summary ``hexopt plan`` prints (route, plan, times, verdict)."""
+    s = result.summary
+    solver = s["solver"]
+    lines = [
+        f"problem    {s['problem']}  ({s['robot']} on {s['terrain']})",
+        f"route      ({s['start'][0]:.2f}, {s['start'][1]:.2f}) -> ({s['goal'][0]:.2f}, "
+        f"{s['goal'][1]:.2f}) m: {s['distance']:.2f} m, body moved {s['distance_travelled']:.2f} m",
+        f"plan       {s['phases']} phases, {s['steps']} steps, {s['duration']:.2f} s of walking",
+        f"solver     {solver.get('solver', '?')}: {solver.get('status', '?')}, "
+        f"{solver.get('iterations', '?')} iterations",
+        "stages     " + ", ".join(f"{t.name} {t.seconds:.2f} s" for t in result.stages),
+        f"total      {sum(t.seconds for t in result.stages):.2f} s",
+    ]
+    if result.verification is not None:
+        failed = [c.name for c in result.verification.failed]
+        checks = len(result.verification.to_dict().get("checks", [])) or "all"
+        lines.append(
+            "verify     "
+            + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
+        )
+    lines.append(f"output     {result.out_dir}/ ({', '.join(result.files)})")
+    verdict = {
+        "verified": "OK: converged and verified",
+        "not-converged": "FAILED: the trajectory NLP did not converge",
+        "verification-failed": "FAILED: the trajectory did not pass verification",
+    }[result.verdict]
+    lines.append(f"verdict    {verdict}")
+    return "\n".join(lines)
