@@ -1,0 +1,174 @@
+"""The shipped robots load with the Robot API, limits and postures the other stages rely on."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hexopt.errors import ConfigError
+from hexopt.paths import robots_dir
+from hexopt.robot import load_robot
+from hexopt.robot.statics import static_stance
+
+ROBOTS = ("snake_monster", "solo12", "anymal", "hyq")
+
+
+def _generator():
+    path = robots_dir() / "snake_monster" / "generate_urdf.py"
+    spec = importlib.util.spec_from_file_location("snake_monster_generator", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses need their module registered
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def gen():
+    return _generator()
+
+
+@pytest.fixture(scope="module")
+def robots():
+    return {name: load_robot(name) for name in ROBOTS}
+
+
+@pytest.fixture(scope="module")
+def hexapod(robots):
+    return robots["snake_monster"]
+
+
+def test_committed_urdf_is_generated(gen):
+    """The committed URDF is exactly what generate_urdf.py writes from the parameter set."""
+    assert (robots_dir() / "snake_monster" / "snake_monster.urdf").read_text() == gen.urdf_text()
+
+
+def test_hexapod_sizes_and_names(hexapod):
+    """18 actuated joints, 6 legs of 3 joints in model order, feet aligned with legs."""
+    assert (hexapod.nq, hexapod.nv, hexapod.nj) == (25, 24, 18)
+    assert len(hexapod.leg_names) == 6 == len(hexapod.foot_frames)
+    for leg, foot, frame_id in zip(hexapod.leg_names, hexapod.foot_frames, hexapod.foot_frame_ids):
+        assert foot.startswith(leg) and hexapod.model.frames[frame_id].name == foot
+        joints = hexapod.leg_joints(leg)
+        assert len(joints) == 3
+        idx = hexapod.leg_q_indices(leg)
+        assert [hexapod.joint_names[i - 7] for i in idx] == list(joints)
+        assert [hexapod.model.idx_vs[hexapod.model.getJointId(j)] for j in joints] == list(idx - 1)
+
+
+def test_hexapod_mass_matches_parameter_set(gen, hexapod):
+    """Total mass = chassis + 6 x (three actuators, femur, tibia, foot), about 13.8 kg."""
+    actuators = sum(a[0] for a in gen.ACTUATORS.values())
+    leg = actuators + gen.FEMUR_MASS + gen.TIBIA_MASS + gen.FOOT_MASS
+    assert hexapod.mass == pytest.approx(gen.CHASSIS_MASS + 6 * leg, abs=1e-9)
+    assert hexapod.mass == pytest.approx(13.8, abs=0.05)
+
+
+def test_hexapod_limits_match_actuators(gen, hexapod):
+    """Each joint's position, velocity and effort limits are its HEBI actuator's."""
+    for kind, actuator in (("j1_yaw", "X5-4"), ("j2_pitch", "X8-9"), ("j3_knee", "X5-9")):
+        _, _, limit, effort, velocity = gen.ACTUATORS[actuator]
+        mask = np.array([name.endswith(kind) for name in hexapod.joint_names])
+        assert mask.sum() == 6
+        assert np.allclose(hexapod.q_upper[mask], limit) and np.allclose(
+            hexapod.q_lower[mask], -limit
+        )
+        assert np.allclose(hexapod.tau_max[mask], effort)
+        assert np.allclose(hexapod.v_max[mask], velocity)
+
+
+def test_hexapod_hips_and_inertia(gen, hexapod):
+    """Hips at x in {+-0.125, 0}, y = +-0.0925 at mid-height; chassis inertia as specified."""
+    hips = hexapod.hip_positions
+    assert set(np.round(hips[:, 0], 6)) == {0.125, 0.0, -0.125}
+    assert np.allclose(np.abs(hips[:, 1]), gen.HIP_Y) and np.allclose(hips[:, 2], 0)
+    root = ET.parse(hexapod.urdf_path).getroot()
+    inertia = root.find("link[@name='base_link']/inertial/inertia")
+    assert [float(inertia.get(k)) for k in ("ixx", "iyy", "izz")] == list(gen.CHASSIS_INERTIA)
+
+
+def test_foot_frame_is_sphere_bottom_in_nominal_posture(hexapod):
+    """At the nominal posture each foot frame is the lowest point of its foot sphere."""
+    model, data = hexapod.model, hexapod.data()
+    pin.framesForwardKinematics(model, data, hexapod.standing_configuration())
+    root = ET.parse(hexapod.urdf_path).getroot()
+    for foot in hexapod.foot_frames:
+        sphere = root.find(f"link[@name='{foot}']/collision")
+        centre_local = np.array([float(x) for x in sphere.find("origin").get("xyz").split()])
+        radius = float(sphere.find("geometry/sphere").get("radius"))
+        frame = data.oMf[model.getFrameId(foot)]
+        centre = frame.act(centre_local)
+        assert radius == pytest.approx(hexapod.foot_radius)
+        assert np.allclose(centre - frame.translation, [0, 0, radius], atol=1e-12)
+
+
+def test_hexapod_nominal_posture(hexapod):
+    """Corner yaws are +-0.4 rad, middles 0; the nominal posture is inside the limits."""
+    yaw = hexapod.nominal_joint_angles[[n.endswith("j1_yaw") for n in hexapod.joint_names]]
+    assert np.allclose(np.abs(yaw), [0.4, 0, 0.4, 0.4, 0, 0.4])
+    margin = np.minimum(
+        hexapod.nominal_joint_angles - hexapod.q_lower,
+        hexapod.q_upper - hexapod.nominal_joint_angles,
+    )
+    assert margin.min() > 0.5
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_standing_configuration_puts_feet_on_ground(robots, name):
+    """Feet on z = 0 below their nominal spots, base level at the requested height."""
+    robot = robots[name]
+    q0 = robot.standing_configuration()
+    assert np.allclose(q0[7:], robot.nominal_joint_angles, atol=1e-9)
+    for height in (robot.nominal_body_height, 0.92 * robot.nominal_body_height):
+        q = robot.standing_configuration(height)
+        assert q.shape == (robot.nq,) and q[2] == pytest.approx(height)
+        assert np.allclose(q[3:7], [0, 0, 0, 1])
+        feet = robot.foot_positions(q)
+        assert np.allclose(feet[:, 2], 0, atol=1e-9)
+        assert np.allclose(feet[:, :2], robot.nominal_feet_in_base[:, :2], atol=1e-9)
+        assert np.all(q[7:] >= robot.q_lower) and np.all(q[7:] <= robot.q_upper)
+
+
+def test_standing_out_of_reach_is_an_error(hexapod):
+    """A body height the legs cannot reach is a ConfigError naming a leg and the nominal height."""
+    with pytest.raises(ConfigError, match="cannot reach") as info:
+        hexapod.standing_configuration(1.0)
+    assert "0.2104" in info.value.hint
+
+
+@pytest.mark.parametrize("name", ("solo12", "anymal", "hyq"))
+def test_quadrupeds_have_four_legs_of_three_joints(robots, name):
+    """example-robot-data quadrupeds: 4 legs discovered from *_FOOT frames, 12 joints."""
+    robot = robots[name]
+    assert robot.nj == 12 and len(robot.leg_names) == 4
+    assert all(len(robot.leg_joints(leg)) == 3 for leg in robot.leg_names)
+    assert robot.mass > 1 and robot.mu > 0
+    assert np.all(robot.tau_max > 0) and np.all(robot.v_max > 0)
+
+
+def test_com_matches_pinocchio(hexapod):
+    """Robot.com is Pinocchio's centre of mass; level standing puts it above the foot centroid."""
+    q = hexapod.standing_configuration()
+    com = hexapod.com(q)
+    assert np.allclose(com[:2], hexapod.foot_positions(q)[:, :2].mean(axis=0), atol=1e-9)
+    assert 0 < com[2] < q[2] + 0.05
+
+
+@pytest.mark.parametrize(
+    "stance",
+    [
+        ("left_front", "left_middle", "left_rear", "right_front", "right_middle", "right_rear"),
+        ("left_front", "left_rear", "right_middle"),
+        ("right_front", "right_rear", "left_middle"),
+    ],
+)
+def test_hexapod_static_torques_within_limits(hexapod, stance):
+    """Standing at the nominal posture on 6 feet or a tripod is balanced within torque limits."""
+    result = static_stance(hexapod, hexapod.standing_configuration(), stance)
+    assert result.base_residual < 1e-9
+    assert result.forces.sum() == pytest.approx(hexapod.mass * 9.81, rel=1e-9)
+    assert result.feasible and result.torque_ratio.max() < 0.8
