@@ -37,8 +37,8 @@ def problem_with(tmp_path: Path, old: str, new: str) -> Path:
 def assert_clean_error(result: subprocess.CompletedProcess[str], *fragments: str) -> None:
     assert result.returncode == 2, result.stderr
     assert "Traceback" not in result.stderr
-    first = result.stderr.splitlines()[0]
-    assert first.startswith("hexopt: error: ")
+    errors = [line for line in result.stderr.splitlines() if line.startswith("hexopt: error: ")]
+    assert len(errors) == 1, result.stderr
     for fragment in fragments:
         assert fragment in result.stderr
 
@@ -85,3 +85,12 @@ def test_bad_command_line(tmp_path, flag):
 def test_repo_root_is_the_source_tree():
     """The shipped default problem is where the command looks for it."""
     assert (REPO_ROOT / "problems" / "default.toml").is_file()
+
+
+def test_goal_off_the_map(tmp_path):
+    """--goal off the map is exit 2 naming the goal and the map's extent; nothing is written."""
+    out = tmp_path / "out"
+    result = hexopt("plan", "--goal", "9", "0", "--out", str(out), "--quiet", cwd=tmp_path)
+    assert_clean_error(result, "the goal (9.000, 0.000) m is off the map", "x in [")
+    assert not out.exists()
+    assert [p for p in tmp_path.iterdir()] == []

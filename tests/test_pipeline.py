@@ -12,6 +12,7 @@ from hexopt.pipeline import (
     OUTPUT_FILES,
     check_endpoints,
     customise_problem,
+    footprint_margins,
     prepare_output,
     publish,
     staging_dir,
@@ -22,6 +23,10 @@ from hexopt.terrain import HeightMap, save_terrain
 @pytest.fixture()
 def problem():
     return load_problem(problems_dir() / "default.toml")
+
+
+#: A 0.2 m x 0.1 m rectangle of feet (base frame), as a standing robot's footprint.
+FEET = np.array([[0.1, 0.05], [0.1, -0.05], [-0.1, 0.05], [-0.1, -0.05]])
 
 
 def flat_map(nx: int = 101, ny: int = 61, origin=(-0.5, -0.3)) -> HeightMap:
@@ -71,26 +76,36 @@ def test_terrain_override_passes_image_options(tmp_path, problem):
 
 @pytest.mark.parametrize(
     ("label", "goal", "reason"),
-    [("goal", (5.0, 0.0), "off the map"), ("goal", (0.45, 0.0), "too close to its edge")],
+    [
+        ("goal", (5.0, 0.0), "off the map"),
+        ("goal", (0.45, 0.0), "too close to its edge"),
+        ("goal", (0.2, 0.27), "too close to its edge"),
+    ],
 )
 def test_endpoints_off_the_map_are_named(problem, label, goal, reason):
     """A goal off the map, or within the robot's footprint of its edge, is named with the reason."""
     custom = customise_problem(problem, goal=goal)
     with pytest.raises(TerrainError, match=f"the {label} .* is {reason}") as info:
-        check_endpoints(flat_map(), custom, margin=0.1)
+        check_endpoints(flat_map(), custom, FEET)
     assert "--goal" in info.value.hint
 
 
 def test_endpoints_inside_pass(problem):
     """Start and goal inside the map by more than the margin pass."""
-    check_endpoints(flat_map(), customise_problem(problem, goal=(0.2, 0.0)), margin=0.1)
+    check_endpoints(flat_map(), customise_problem(problem, goal=(0.2, 0.0)), FEET)
+
+
+def test_footprint_turns_with_the_heading():
+    """Turned by 90 degrees, the footprint's x and y half-extents swap."""
+    assert footprint_margins(FEET, 0.0) == pytest.approx((0.1, 0.05))
+    assert footprint_margins(FEET, np.pi / 2) == pytest.approx((0.05, 0.1))
 
 
 def test_start_off_the_map_is_named(problem):
     """A start off the map is reported as the start, not the goal."""
     shifted = flat_map(origin=(0.5, -0.3))
     with pytest.raises(TerrainError, match="the start"):
-        check_endpoints(shifted, customise_problem(problem, goal=(1.0, 0.0)), margin=0.1)
+        check_endpoints(shifted, customise_problem(problem, goal=(1.0, 0.0)), FEET)
 
 
 def test_prepare_output_rejects_a_folder_under_a_file(tmp_path):

@@ -11,9 +11,10 @@ from hexopt.pipeline.run import (
     PipelineResult,
     check_endpoints,
     customise_problem,
+    footprint_margins,
     format_summary,
-    robot_footprint,
     run_problem,
+    standing_feet,
 )
 
 __all__ = [
@@ -24,12 +25,13 @@ __all__ = [
     "check_endpoints",
     "count_steps",
     "customise_problem",
+    "footprint_margins",
     "format_summary",
     "prepare_output",
     "publish",
-    "robot_footprint",
     "run_problem",
     "run_report",
     "run_summary",
     "staging_dir",
+    "standing_feet",
 ]

@@ -143,34 +143,48 @@ def customise_problem(
     return problem
 
 
-def robot_footprint(robot: Any) -> float:
-    """Horizontal radius [m] of the standing robot: farthest nominal foot from the base."""
-    feet = np.asarray(robot.nominal_feet_in_base(), dtype=float)
-    return float(np.max(np.linalg.norm(feet[:, :2], axis=1)))
+def standing_feet(robot: Any) -> np.ndarray:
+    """``[n_feet, 2]`` horizontal positions [m] of the standing robot's feet in its base frame."""
+    feet = robot.nominal_feet_in_base
+    feet = np.asarray(feet() if callable(feet) else feet, dtype=float)
+    return feet[:, :2]
 
 
-def check_endpoints(terrain: Any, problem: Problem, margin: float) -> None:
-    """Fail early, with the reason, when start or goal cannot be stood on.
+def footprint_margins(feet_xy: np.ndarray, yaw: float) -> tuple[float, float]:
+    """Half-extents ``(along x, along y)`` [m] of the feet turned by ``yaw`` [rad] in the world."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    world = feet_xy @ np.array([[c, s], [-s, c]])
+    return float(np.max(np.abs(world[:, 0]))), float(np.max(np.abs(world[:, 1])))
 
-    Both the start and the goal centre must lie at least ``margin`` [m] (the robot's
-    footprint) inside the map, so every foot of the standing robot is on the map.
+
+def check_endpoints(terrain: Any, problem: Problem, feet_xy: np.ndarray) -> None:
+    """Fail early, with the reason, when the robot cannot stand at the start or the goal.
+
+    Every foot of the standing robot (``feet_xy`` [m] in its base frame, turned by the start
+    yaw, or the goal yaw when given) must be on the map when its body is at the start or at the
+    goal centre.
 
     Raises:
         TerrainError: a point is off the map or too close to its edge; the message names the
-            point, the map's extent and the margin needed.
+            point, the map's extent and the room the robot needs.
 
     """
     x0, x1, y0, y1 = terrain.extent
-    points = {"start": (problem.start.x, problem.start.y), "goal": (problem.goal.x, problem.goal.y)}
-    for label, (x, y) in points.items():
-        if not bool(terrain.contains(x, y, margin=margin)):
+    goal_yaw = problem.start.yaw if problem.goal.yaw is None else problem.goal.yaw
+    points = {
+        "start": (problem.start.x, problem.start.y, problem.start.yaw),
+        "goal": (problem.goal.x, problem.goal.y, goal_yaw),
+    }
+    for label, (x, y, yaw) in points.items():
+        mx, my = footprint_margins(np.asarray(feet_xy, dtype=float), yaw)
+        if x - mx < x0 or x + mx > x1 or y - my < y0 or y + my > y1:
             where = "off the map" if not bool(terrain.contains(x, y)) else "too close to its edge"
             raise TerrainError(
                 f"the {label} ({x:.3f}, {y:.3f}) m is {where}: the terrain covers "
-                f"x in [{x0:.3f}, {x1:.3f}] m, y in [{y0:.3f}, {y1:.3f}] m and the robot "
-                f"needs {margin:.3f} m around it",
-                hint=f"move the {label} inside x in [{x0 + margin:.3f}, {x1 - margin:.3f}], "
-                f"y in [{y0 + margin:.3f}, {y1 - margin:.3f}] (--goal X Y) or use a larger map",
+                f"x in [{x0:.3f}, {x1:.3f}] m, y in [{y0:.3f}, {y1:.3f}] m and the standing "
+                f"robot's feet reach {mx:.3f} m along x and {my:.3f} m along y from its body",
+                hint=f"move the {label} inside x in [{x0 + mx:.3f}, {x1 - mx:.3f}], "
+                f"y in [{y0 + my:.3f}, {y1 - my:.3f}] (--goal X Y) or use a larger map",
             )
 
 
@@ -209,30 +223,28 @@ def run_problem(
     if pictures not in PICTURE_LEVELS:
         raise ConfigError("pictures", pictures, f"must be one of {', '.join(PICTURE_LEVELS)}")
     out_dir = prepare_output(problem.output_dir)
-    from hexopt.io.trajectory_file import write_trajectory
-    from hexopt.learning import compute_costmap
-    from hexopt.robot import load_robot
-    from hexopt.terrain import save_terrain
-    from hexopt.trajopt import optimize_plan
-    from hexopt.verify import verify_trajectory
-    from hexopt.viz.gallery import render_pictures
-
     say = echo or _stderr
     clock = _Clock(say, total=7 if pictures != "none" else 6)
     with clock.stage("terrain") as note:
         terrain = problem.build_terrain()
         note["note"] = f"{terrain.nx} x {terrain.ny} cells at {terrain.resolution * 100:g} cm"
     with clock.stage("robot") as note:
+        from hexopt.robot import load_robot
+
         robot = load_robot(problem.robot.spec)
-        check_endpoints(terrain, problem, robot_footprint(robot))
+        check_endpoints(terrain, problem, standing_feet(robot))
         note["note"] = f"{robot.name}: {len(robot.leg_names)} legs, {robot.mass:.1f} kg"
     with clock.stage("cost map") as note:
+        from hexopt.learning import compute_costmap
+
         costmap = compute_costmap(terrain, model=problem.costmap_model)
         note["note"] = f"model {problem.costmap_model}"
     with clock.stage("footsteps") as note:
         plan = _plan_footsteps(problem, terrain, costmap, robot, progress)
         note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
     with clock.stage("trajectory NLP") as note:
+        from hexopt.trajopt import optimize_plan
+
         result = optimize_plan(plan, terrain, robot, problem.trajopt)
         facts = solver_facts(result)
         converged = bool(getattr(result, "converged", False))
@@ -244,12 +256,18 @@ def run_problem(
     with clock.stage("verification") as note:
         report = None
         if trajectory is not None:
+            from hexopt.verify import verify_trajectory
+
             report = verify_trajectory(trajectory, robot=robot)
             failed = [c.name for c in report.failed]
             note["note"] = "all checks passed" if report.passed else f"FAILED: {', '.join(failed)}"
         else:
             note["note"] = "skipped: the optimiser returned no trajectory"
     verified = bool(report is not None and report.passed)
+    from hexopt.io.trajectory_file import write_trajectory
+    from hexopt.terrain import save_terrain
+    from hexopt.viz.gallery import render_pictures
+
     with staging_dir(out_dir) as staged:
         plan.save(staged / "plan.json")
         costmap.save(staged / "costmap.npz")

@@ -1,0 +1,27 @@
+site_name: hexopt
+site_description: Whole-body trajectories for legged robots on rough terrain
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: readthedocs
+  navigation_depth: 3
+markdown_extensions:
+  - tables
+  - toc:
+      permalink: true
+  - admonition
+  - fenced_code
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Reference:
+      - Problem files: reference/problem-file.md
+      - Output files: reference/trajectory-file.md
+      - Command line: reference/cli.md
+validation:
+  links:
+    not_found: warn
+    anchors: warn
+    absolute_links: warn
+    unrecognized_links: warn
