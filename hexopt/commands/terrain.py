@@ -1,0 +1,146 @@
+"""``hexopt terrain``: list, show and save terrains; draw the template bank.
+
+- ``hexopt terrain list``: every terrain name with its parameters and defaults.
+- ``hexopt terrain show FILE|NAME --out PNG [-p key=value ...]``: top view + 3-D view.
+- ``hexopt terrain make FILE|NAME --out MAP.npz [-p key=value ...]``: generate (or convert a
+  ``.npy``/image) and save as ``.npz``.
+- ``hexopt terrain templates [--bank 115|51] --out PNG``: all templates in one figure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+from pathlib import Path
+from typing import Any
+
+from hexopt.errors import ConfigError
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def parse_params(items: list[str] | None) -> dict[str, Any]:
+    """``["riser=0.05", "n_steps=3"]`` → ``{"riser": 0.05, "n_steps": 3}`` (Python literals).
+
+    Raises:
+        ConfigError: an item is not ``key=value``.
+
+    """
+    params: dict[str, Any] = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError("-p", item, "must be key=value", hint="e.g. -p riser=0.05")
+        params[key.strip()] = _parse_value(value.strip())
+    return params
+
+
+def _add_source(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("terrain", metavar="FILE|NAME", help="terrain name or .npz/.npy/image")
+    parser.add_argument(
+        "-p",
+        "--param",
+        action="append",
+        metavar="KEY=VALUE",
+        help="generator parameter (SI units), repeatable, e.g. -p riser=0.05 -p seed=3",
+    )
+    parser.add_argument("--resolution", type=float, metavar="M", help="[m/cell] of .npy/image")
+    parser.add_argument(
+        "--height-range",
+        type=float,
+        nargs=2,
+        metavar=("LOW", "HIGH"),
+        help="heights [m] of black and white pixels of an image",
+    )
+    parser.add_argument(
+        "--origin", type=float, nargs=2, metavar=("X", "Y"), help="world (x, y) [m] of cell (0, 0)"
+    )
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``hexopt terrain`` and its sub-commands."""
+    parser = subparsers.add_parser("terrain", help="list, show and save terrains; draw templates")
+    sub = parser.add_subparsers(dest="terrain_command", metavar="ACTION")
+
+    listing = sub.add_parser("list", help="terrain names with their parameters")
+    listing.set_defaults(func=run_list)
+
+    show = sub.add_parser("show", help="draw a terrain: top view + 3-D view")
+    _add_source(show)
+    show.add_argument("--out", type=Path, required=True, metavar="PNG", help="image to write")
+    show.set_defaults(func=run_show)
+
+    make = sub.add_parser("make", help="generate or convert a terrain and save it as .npz")
+    _add_source(make)
+    make.add_argument("--out", type=Path, required=True, metavar="NPZ", help=".npz to write")
+    make.set_defaults(func=run_make)
+
+    templates = sub.add_parser("templates", help="draw every template of a bank in one figure")
+    templates.add_argument("--bank", choices=("115", "51"), default="115")
+    templates.add_argument("--size", type=int, default=11, help="patch side [cells]")
+    templates.add_argument("--out", type=Path, required=True, metavar="PNG", help="image")
+    templates.set_defaults(func=run_templates)
+    parser.set_defaults(func=lambda args: parser.print_help() or 2)
+
+
+def _open(args: argparse.Namespace):  # noqa: ANN202 - returns a HeightMap
+    from hexopt.terrain import open_terrain, terrain_names
+
+    params = parse_params(args.param)
+    file_options = {
+        "resolution": args.resolution,
+        "height_range": args.height_range,
+        "origin": args.origin,
+    }
+    if args.terrain in terrain_names():
+        extra = {key: value for key, value in file_options.items() if value is not None}
+        return open_terrain(args.terrain, **(extra | params))
+    if params:
+        raise ConfigError("-p", args.param, "generator parameters need a terrain name, not a file")
+    return open_terrain(args.terrain, **file_options)
+
+
+def run_list(args: argparse.Namespace) -> int:
+    """Print every terrain and its parameters."""
+    from hexopt.terrain import terrain_names, terrain_parameters
+
+    for name in terrain_names():
+        params = ", ".join(f"{k}={v!r}" for k, v in terrain_parameters(name).items())
+        print(f"{name}: {params}")
+    return 0
+
+
+def run_show(args: argparse.Namespace) -> int:
+    """Draw the terrain to ``--out``."""
+    from hexopt.terrain.plot import plot_terrain
+
+    heightmap = _open(args)
+    path = plot_terrain(heightmap, args.out)
+    print(f"wrote {path} ({heightmap.ny} × {heightmap.nx} cells, {heightmap.resolution} m/cell)")
+    return 0
+
+
+def run_make(args: argparse.Namespace) -> int:
+    """Save the terrain to ``--out`` (.npz)."""
+    from hexopt.terrain import save_terrain
+
+    heightmap = _open(args)
+    path = save_terrain(heightmap, args.out)
+    print(f"wrote {path}: {heightmap.name}")
+    return 0
+
+
+def run_templates(args: argparse.Namespace) -> int:
+    """Draw the template bank to ``--out``."""
+    from hexopt.features import template_bank
+    from hexopt.features.plot import plot_templates
+
+    bank = template_bank(args.bank, size=args.size)
+    path = plot_templates(bank, args.out)
+    print(f"wrote {path} ({len(bank)} templates)")
+    return 0
