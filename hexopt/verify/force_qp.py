@@ -1,0 +1,112 @@
+r"""A second opinion on the contact forces: an OSQP QP that ignores the NLP's forces.
+
+At one knot, given only ``(q, v, a)``, find stance forces ``f`` inside a friction pyramid
+inscribed in the cone (``n_sides`` faces, so every force it finds is inside the exact cone) that
+realise the base rows of the inverse dynamics:
+
+.. math::
+
+    \min_{f, r} \tfrac12 \lVert r \rVert^2 + \tfrac{\epsilon}{2} \lVert f \rVert^2
+    \quad \text{s.t.} \quad J_{b}^\top f - r = \mathrm{RNEA}_{b}(q, v, a),
+    \quad f \in \mathcal{K}_\mu
+
+A residual ``‖r‖`` near zero proves the motion is realisable by friction-cone contact forces.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+
+@dataclass(frozen=True)
+class ForceQPResult:
+    """Result of one contact-force QP.
+
+    Attributes:
+        forces: ``[n_stance, 3]`` world forces found [N].
+        residual: ``‖J_bᵀ f − RNEA_b‖_∞`` of those forces [N, N·m].
+        status: OSQP's status string.
+
+    """
+
+    forces: NDArray[np.float64]
+    residual: float
+    status: str
+
+
+def tangent_basis(normal: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Two unit vectors orthogonal to ``normal`` and to each other."""
+    n = normal / np.linalg.norm(normal)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    t1 = np.cross(n, helper)
+    t1 /= np.linalg.norm(t1)
+    return t1, np.cross(n, t1)
+
+
+def pyramid_rows(normal: NDArray[np.float64], mu: float, n_sides: int) -> NDArray[np.float64]:
+    """Rows ``C [n_sides + 1, 3]``: ``C f >= 0`` iff f is in the inscribed pyramid (and f·n ≥ 0)."""
+    n = normal / np.linalg.norm(normal)
+    t1, t2 = tangent_basis(n)
+    mu_in = mu * np.cos(np.pi / n_sides)
+    angles = 2.0 * np.pi * np.arange(n_sides) / n_sides
+    dirs = np.cos(angles)[:, None] * t1 + np.sin(angles)[:, None] * t2
+    return np.vstack([n, mu_in * n - dirs])
+
+
+def solve_force_qp(
+    base_jacobians: NDArray[np.float64],
+    base_rnea: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    mu: float,
+    *,
+    n_sides: int = 16,
+    regularisation: float = 1e-9,
+) -> ForceQPResult:
+    """Find friction-pyramid forces realising the base wrench at one knot.
+
+    Args:
+        base_jacobians: ``[n_stance, 3, 6]`` base columns of the stance feet's linear Jacobians.
+        base_rnea: ``[6]`` base rows of RNEA(q, v, a).
+        normals: ``[n_stance, 3]`` terrain normals at the stance feet.
+        mu: Friction coefficient.
+        n_sides: Faces of the inscribed pyramid.
+        regularisation: Weight ε of the force norm (picks one of many exact solutions).
+
+    """
+    ns = len(base_jacobians)
+    if ns == 0:
+        return ForceQPResult(np.zeros((0, 3)), float(np.abs(base_rnea).max()), "no stance feet")
+    nf = 3 * ns
+    a_base = np.hstack([base_jacobians[i].T for i in range(ns)])  # [6, 3 ns]
+    p = sp.diags(np.r_[np.full(nf, regularisation), np.ones(6)]).tocsc()
+    eq = sp.hstack([sp.csc_matrix(a_base), -sp.identity(6)])
+    cone = sp.block_diag([pyramid_rows(normals[i], mu, n_sides) for i in range(ns)])
+    cone = sp.hstack([cone, sp.csc_matrix((cone.shape[0], 6))])
+    a_all = sp.vstack([eq, cone]).tocsc()
+    lower = np.r_[base_rnea, np.zeros(cone.shape[0])]
+    upper = np.r_[base_rnea, np.full(cone.shape[0], np.inf)]
+    solver = osqp.OSQP()
+    solver.setup(
+        p,
+        np.zeros(nf + 6),
+        a_all,
+        lower,
+        upper,
+        verbose=False,
+        eps_abs=1e-10,
+        eps_rel=1e-10,
+        max_iter=50000,
+        polishing=True,
+    )
+    result = solver.solve(raise_error=False)
+    status = str(result.info.status)
+    if result.x is None or not np.all(np.isfinite(result.x)):
+        return ForceQPResult(np.full((ns, 3), np.nan), float("inf"), status)
+    forces = result.x[:nf].reshape(ns, 3)
+    residual = float(np.abs(a_base @ result.x[:nf] - base_rnea).max())
+    return ForceQPResult(forces, residual, status)
