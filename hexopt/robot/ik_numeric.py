@@ -17,6 +17,8 @@ from hexopt.robot.legs import Leg
 
 REACH_TOLERANCE = 1e-6  # [m] residual below which a solution counts as exact
 MAX_ITERATIONS = 100
+POLISH_STEPS = 10
+POLISH_TOLERANCE = 1e-12  # [m]
 RANDOM_STARTS = 8
 
 
@@ -82,6 +84,12 @@ class NumericalLegIK:
             max_nfev=MAX_ITERATIONS,
         )
         joints = np.clip(solution.x, lo, hi)
+        for _ in range(POLISH_STEPS):  # Gauss-Newton (least norm) to full precision
+            error = target - self._foot(q, joints)
+            if np.linalg.norm(error) < POLISH_TOLERANCE:
+                break
+            step = np.linalg.lstsq(self._jacobian(q, joints), error, rcond=None)[0]
+            joints = np.clip(joints + step, lo, hi)
         return joints, float(np.linalg.norm(target - self._foot(q, joints)))
 
     def solve_one(self, target: np.ndarray) -> tuple[np.ndarray, bool, float]:
