@@ -11,6 +11,7 @@ from test_robot_errors import leg_urdf
 from hexopt.robot import load_robot
 from hexopt.robot.statics import static_stance
 from hexopt.robot.twin import SymbolicTwin
+from hexopt.robot.twin_check import max_errors, random_states
 
 TOL = 1e-9
 SAMPLES = 100
@@ -34,70 +35,6 @@ def robots(synthetic_urdf):
     loaded = {name: load_robot(name) for name in ROBOTS[:-1]}
     loaded["synthetic"] = load_robot(synthetic_urdf)
     return loaded
-
-
-def random_states(robot, n=SAMPLES, seed=0):
-    """Random configurations within the limits (|q| <= 3), velocities, accelerations, forces."""
-    model = robot.model
-    rng = np.random.default_rng(seed)
-    lower = np.r_[-np.ones(7), np.maximum(robot.q_lower, -3)]
-    upper = np.r_[np.ones(7), np.minimum(robot.q_upper, 3)]
-    for _ in range(n):
-        q = pin.randomConfiguration(model, lower, upper)
-        v = rng.normal(size=model.nv)
-        a = rng.normal(size=model.nv)
-        forces = rng.normal(scale=50.0, size=(3, len(robot.foot_frame_ids)))
-        yield q, v, a, forces
-
-
-def pinocchio_reference(robot, q, v, a, forces):
-    """Every twin output computed numerically by Pinocchio."""
-    model, data = robot.model, robot.data()
-    pin.forwardKinematics(model, data, q, v, a)
-    pin.updateFramePlacements(model, data)
-    pin.computeJointJacobians(model, data, q)
-    feet = robot.foot_frame_ids
-    jac = np.vstack(
-        [pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in feet]
-    )
-    return {
-        "foot_positions": np.array([data.oMf[f].translation for f in feet]).T,
-        "foot_jacobians": jac,
-        "foot_velocities": (jac @ v).reshape(-1, 3).T,
-        "com": pin.centerOfMass(model, data, q),
-        "centroidal_momentum": pin.computeCentroidalMomentum(model, data, q, v).vector,
-        "rnea": pin.rnea(model, data, q, v, a) - jac.T @ forces.T.ravel(),
-    }
-
-
-def twin_values(twin, q, v, a, forces):
-    """Every twin output evaluated numerically."""
-    return {
-        "foot_positions": twin.foot_positions(q),
-        "foot_jacobians": twin.foot_jacobians(q),
-        "foot_velocities": twin.foot_velocities(q, v),
-        "com": twin.com(q),
-        "centroidal_momentum": twin.centroidal_momentum(q, v),
-        "rnea": twin.rnea(q, v, a, forces),
-    }
-
-
-def max_errors(robot, n=SAMPLES, seed=0):
-    """Largest absolute twin-vs-Pinocchio difference of each output over ``n`` random states."""
-    twin = SymbolicTwin(robot)
-    worst: dict[str, float] = {}
-    for q, v, a, forces in random_states(robot, n, seed):
-        ref = pinocchio_reference(robot, q, v, a, forces)
-        got = twin_values(twin, q, v, a, forces)
-        dv = np.random.default_rng(seed).normal(size=robot.nv)
-        q1 = pin.integrate(robot.model, q, dv)
-        ref["integrate"], got["integrate"] = q1, twin.integrate(q, dv)
-        ref["difference"] = pin.difference(robot.model, q, q1)
-        got["difference"] = twin.difference(q, q1)
-        for key, value in ref.items():
-            error = float(np.max(np.abs(np.array(got[key]).reshape(np.shape(value)) - value)))
-            worst[key] = max(worst.get(key, 0.0), error)
-    return worst
 
 
 @pytest.mark.parametrize("name", ROBOTS)
