@@ -141,3 +141,30 @@ def test_foot_jacobian_matches_finite_differences(robots):
     numeric = (np.array(ahead) - np.array(behind)) / (2 * eps)
     analytic = (np.array(twin.foot_jacobians(q)) @ v).reshape(-1, 3).T
     assert np.allclose(numeric, analytic, atol=1e-7)
+
+
+def test_twin_accepts_sx(robots):
+    """Calling the functions on SX symbols gives SX expressions (inlined into an SX graph)."""
+    robot = robots["snake_monster"]
+    twin = SymbolicTwin(robot)
+    q = ca.SX.sym("q", robot.nq)
+    com = twin.com(q)
+    assert isinstance(com, ca.SX) and ca.depends_on(com, q)
+
+
+@pytest.mark.benchmark
+def test_bench_twin_reports_both_timings():
+    """`hexopt bench twin` times twin and Pinocchio (>= 1000 calls) and finds them in agreement."""
+    import argparse
+    import importlib.util
+
+    from hexopt.paths import benchmarks_dir
+
+    spec = importlib.util.spec_from_file_location("bench_twin", benchmarks_dir() / "bench_twin.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    result = bench.run(argparse.Namespace(robots=["solo12"], calls=1000, samples=10))
+    solo = result["robots"]["solo12"]
+    assert solo["twin_s"] > 0 and solo["pinocchio_s"] > 0
+    assert solo["ratio_twin_over_pinocchio"] == pytest.approx(solo["twin_s"] / solo["pinocchio_s"])
+    assert max(solo["max_abs_error_vs_pinocchio"].values()) <= TOL

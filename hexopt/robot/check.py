@@ -12,9 +12,10 @@ from pathlib import Path
 import numpy as np
 
 from hexopt.errors import HexoptError
-from hexopt.robot.description import find_description
+from hexopt.robot.description import RobotDescription, find_description
 from hexopt.robot.loading import robot_from_description
 from hexopt.robot.robot import Robot
+from hexopt.robot.urdf import foot_sphere, parse_urdf_xml
 
 PLACEHOLDER_LIMIT = 999.0  # effort [N m] or velocity [rad/s] at or above this is a placeholder
 LEVELS = ("ok", "warning", "missing")
@@ -66,7 +67,40 @@ def _limit_findings(robot: Robot) -> list[Finding]:
     span = robot.q_upper - robot.q_lower
     if np.any(~np.isfinite(span)) or np.any(span <= 0):
         findings.append(Finding("missing", "limits", "some joints have no position limits"))
+    elif np.any(span > 2 * np.pi + 1e-9):
+        wide = [n for n, x in zip(robot.joint_names, span) if x > 2 * np.pi + 1e-9]
+        findings.append(
+            Finding(
+                "warning",
+                "limits",
+                f"position limits wider than a full turn look like placeholders ({len(wide)} "
+                "joints); the footstep planner will accept any pose of these joints",
+            )
+        )
+    else:
+        findings.append(Finding("ok", "limits", "position limits on every joint"))
     return findings
+
+
+def _foot_frame_findings(description: RobotDescription, robot: Robot) -> list[Finding]:
+    if description.foot_frame != "contact":
+        return []
+    root = parse_urdf_xml(description.urdf)
+    centred = []
+    for frame in robot.foot_frames:
+        sphere = foot_sphere(root, frame)
+        if sphere is not None and np.linalg.norm(sphere[1]) < 1e-9 and sphere[0] > 0:
+            centred.append(frame)
+    if not centred:
+        return []
+    return [
+        Finding(
+            "warning",
+            "feet",
+            f"{', '.join(centred)} sit at the centre of their collision spheres, not at the "
+            "ground contact point; set foot_frame = 'sphere_center' in a robot.toml",
+        )
+    ]
 
 
 def _leg_findings(robot: Robot) -> list[Finding]:
@@ -107,7 +141,8 @@ def check_robot(name_or_path: str | Path) -> list[Finding]:
     ]
     if robot.mass <= 0:
         findings.append(Finding("missing", "inertia", "total mass is zero"))
-    findings += _leg_findings(robot) + _limit_findings(robot)
+    findings += _leg_findings(robot) + _foot_frame_findings(description, robot)
+    findings += _limit_findings(robot)
     try:
         robot.standing_configuration()
         findings.append(
