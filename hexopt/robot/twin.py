@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -53,6 +54,7 @@ def _joint_transform(model: pin.Model, joint_id: int, q: ca.SX) -> tuple:
     if kind.kind == "free_flyer":
         return (sp.quat_to_rot(q[iq + 3 : iq + 7]), q[iq : iq + 3]), None
     angle = q[iq]
+    assert kind.axis is not None
     axis = kind.axis.reshape(3, 1)
     if kind.kind == "revolute":
         return (sp.axis_rotation(kind.axis, angle), ca.SX.zeros(3, 1)), (np.zeros((3, 1)), axis)
@@ -94,7 +96,7 @@ class _Tree:
             if subspace is None:
                 self.acc[i] = (ap[0] + a[iv : iv + 3], ap[1] + a[iv + 3 : iv + 6])
             else:
-                bias = sp.motion_cross(*self.vel[i], *js)
+                bias = sp.motion_cross(self.vel[i][0], self.vel[i][1], js[0], js[1])
                 self.acc[i] = (
                     ap[0] + subspace[0] * a[iv] + bias[0],
                     ap[1] + subspace[1] * a[iv] + bias[1],
@@ -153,13 +155,13 @@ def _rnea(model: pin.Model, tree: _Tree, feet: tuple[int, ...], forces: ca.SX) -
         mass, lever, rot_inertia = _inertia(model, i)
         ia = sp.inertia_times(mass, lever, rot_inertia, *tree.acc[i])
         iv = sp.inertia_times(mass, lever, rot_inertia, *tree.vel[i])
-        bias = sp.force_cross(*tree.vel[i], *iv)
+        bias = sp.force_cross(tree.vel[i][0], tree.vel[i][1], iv[0], iv[1])
         f[i] = (ia[0] + bias[0], ia[1] + bias[1])
     for k, frame_id in enumerate(feet):
         joint, p = tree.frame_point(frame_id)
         local = tree.world[joint][0].T @ forces[:, k]
         f[joint] = (f[joint][0] - local, f[joint][1] - ca.cross(p, local))
-    tau = [None] * n
+    tau: list[Any] = [None] * n
     for i in range(n - 1, 0, -1):
         if tree.subspace[i] is None:
             tau[i] = ca.vertcat(f[i][0], f[i][1])

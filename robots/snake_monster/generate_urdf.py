@@ -62,20 +62,17 @@ def box(mass: float, size: tuple[float, float, float], com: tuple[float, float, 
     return Body(mass, np.array(com, float), np.diag(diag))
 
 
-def rod_x(mass: float, length: float, radius: float, start: tuple[float, float, float]) -> Body:
-    """Solid cylinder along +x from ``start``."""
-    axial = 0.5 * mass * radius**2
-    transverse = mass * (3 * radius**2 + length**2) / 12.0
-    com = np.array(start, float) + [length / 2, 0, 0]
-    return Body(mass, com, np.diag([axial, transverse, transverse]))
-
-
-def rod_z(mass: float, length: float, radius: float, start: tuple[float, float, float]) -> Body:
-    """Solid cylinder along -z from ``start``."""
-    axial = 0.5 * mass * radius**2
-    transverse = mass * (3 * radius**2 + length**2) / 12.0
-    com = np.array(start, float) - [0, 0, length / 2]
-    return Body(mass, com, np.diag([transverse, transverse, axial]))
+def rod(
+    mass: float, length: float, radius: float, start: tuple[float, float, float], direction: str
+) -> Body:
+    """Solid cylinder from ``start`` along ``direction`` (``"+x"`` or ``"-z"``)."""
+    axis = {"+x": 0, "-z": 2}[direction]
+    sign = 1.0 if direction[0] == "+" else -1.0
+    diag = np.full(3, mass * (3 * radius**2 + length**2) / 12.0)
+    diag[axis] = 0.5 * mass * radius**2
+    com = np.array(start, float)
+    com[axis] += sign * length / 2
+    return Body(mass, com, np.diag(diag))
 
 
 def sphere(mass: float, radius: float, com: tuple[float, float, float]) -> Body:
@@ -166,12 +163,12 @@ def leg_xml(leg: str) -> str:
     pitch_axis = (0.0, -1.0, 0.0)
     coxa = box(m2, size2, (COXA, 0, 0))
     femur = combine(
-        rod_x(FEMUR_MASS, FEMUR, FEMUR_RADIUS, (0, 0, 0)), box(m3, size3, (FEMUR, 0, 0))
+        rod(FEMUR_MASS, FEMUR, FEMUR_RADIUS, (0, 0, 0), "+x"), box(m3, size3, (FEMUR, 0, 0))
     )
     seg_out = TIBIA_MASS * TIBIA_OUT / (TIBIA_OUT + TIBIA_DOWN)
     tibia = combine(
-        rod_x(seg_out, TIBIA_OUT, TIBIA_RADIUS, (0, 0, 0)),
-        rod_z(TIBIA_MASS - seg_out, TIBIA_DOWN, TIBIA_RADIUS, (TIBIA_OUT, 0, 0)),
+        rod(seg_out, TIBIA_OUT, TIBIA_RADIUS, (0, 0, 0), "+x"),
+        rod(TIBIA_MASS - seg_out, TIBIA_DOWN, TIBIA_RADIUS, (TIBIA_OUT, 0, 0), "-z"),
     )
     foot = sphere(FOOT_MASS, FOOT_RADIUS, (0, 0, FOOT_RADIUS))
     x_rod = (0.0, math.pi / 2, 0.0)
