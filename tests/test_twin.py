@@ -168,3 +168,24 @@ def test_bench_twin_reports_both_timings():
     assert solo["twin_s"] > 0 and solo["pinocchio_s"] > 0
     assert solo["ratio_twin_over_pinocchio"] == pytest.approx(solo["twin_s"] / solo["pinocchio_s"])
     assert max(solo["max_abs_error_vs_pinocchio"].values()) <= TOL
+
+
+@pytest.mark.parametrize("name", ["snake_monster", "anymal", "synthetic"])
+def test_rnea_derivatives_match_pinocchio(robots, name):
+    """CasADi's derivatives of the twin's RNEA equal pin.computeRNEADerivatives: d tau / d q
+    (along integrate, in the tangent space), d tau / d v, and d tau / d a = M(q)."""
+    robot = robots[name]
+    twin = SymbolicTwin(robot)
+    model, data = robot.model, robot.data()
+    dq, sv, sa = (ca.SX.sym(n, robot.nv) for n in ("dq", "v", "a"))
+    sq = ca.SX.sym("q", robot.nq)
+    zero_forces = np.zeros((3, twin.n_feet))
+    tau = twin.rnea(twin.integrate(sq, dq), sv, sa, zero_forces)
+    derivatives = ca.Function(
+        "d", [sq, dq, sv, sa], [ca.jacobian(tau, dq), ca.jacobian(tau, sv), ca.jacobian(tau, sa)]
+    )
+    for q, v, a, _ in random_states(robot, 10, seed=9):
+        want = pin.computeRNEADerivatives(model, data, q, v, a)
+        got = derivatives(q, np.zeros(robot.nv), v, a)
+        for g, w in zip(got, want):
+            assert np.abs(g.full() - w).max() <= 1e-8
