@@ -42,6 +42,7 @@ class PlannerOptions:
             foothold, per (stride/2)².
         w_phase: Cost of one phase (effort: fewer, longer steps are cheaper).
         w_turn: Weight of a yaw change [1/rad].
+        w_lateral: Weight of a sideways body step, per largest advance.
         refine_body: Refine every body pose with the OSQP body QP after the search.
         reach_resolution: Cell size of the reachable-region grids [m].
 
@@ -67,6 +68,7 @@ class PlannerOptions:
     w_nominal: float = 0.5
     w_phase: float = 1.0
     w_turn: float = 1.0
+    w_lateral: float = 0.5
     refine_body: bool = True
     reach_resolution: float = 0.01
 
@@ -77,7 +79,7 @@ class PlannerOptions:
                 raise ConfigError(f"planner.{name}", value, "must be a positive integer")
         positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
         nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
-        nonneg += ["w_nominal", "w_phase", "w_turn"]
+        nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral"]
         for name in positive + nonneg + ["stride", "body_height"]:
             value = getattr(self, name)
             if value is None and name in ("stride", "body_height"):

@@ -51,6 +51,7 @@ class Phase:
         body: Body pose at the END of the phase.
         step_height: Apex height [m] of the swing feet above the higher of lift-off and
             touch-down.
+
     """
 
     duration: float
@@ -75,6 +76,7 @@ class FootstepPlan:
             when saved next to it).
         mu: Friction coefficient the plan assumes.
         meta: Free-form facts of the search (algorithm, nodes expanded, time, gait name).
+
     """
 
     robot: str
@@ -155,6 +157,7 @@ class FootstepPlan:
 
         Raises:
             InputFileError: missing file, not JSON, or not a hexopt footstep plan.
+
         """
         path = Path(path)
         if not path.is_file():

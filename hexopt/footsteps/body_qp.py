@@ -1,0 +1,208 @@
+r"""Body pose refinement: a small QP, solved with OSQP, per phase of a footstep plan.
+
+Given the footholds at the end of a phase, the search's level body pose ``(x, y, z, yaw)`` is
+corrected by ``δ = (dx, dy, dz, roll, pitch)`` (yaw stays). The feet in the base frame are
+linearised about the search pose, ``p_l(δ) ≈ r_l - R_zᵀ δc + [r_l]_× ω`` with ``ω = (roll,
+pitch, 0)``, and the QP
+
+.. math::
+
+    \min_δ \; w_w Σ_l \|p_l(δ) - p_l^{nom}\|^2 + w_c \|c_{xy}(δ) - c^*\|^2
+        + w_a \|(roll, pitch) - (roll^*, pitch^*)\|^2 + w_h (z - z^*)^2
+
+    \text{s.t. } A_k c_{xy}(δ) \le b_k - m,\; A_{k+1} c_{xy}(δ) \le b_{k+1} - m,\;
+        |δ| \le δ_{max}
+
+centres the feet in their workspaces, the centre of mass ``c`` over the support polygons of
+this phase and the next (both with margin ``m``), levels the body to the plane fitted through
+the footholds (``roll*``, ``pitch*``) at the nominal height above it (``z*``). The refined pose
+is accepted only if every foot is reachable (exactly, through the reach map, with the full
+rotation) and both margins hold; otherwise ``δ`` is halved, down to the search pose itself,
+which satisfied everything already.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from hexopt.footsteps.support import (
+    polygon_centroid,
+    stability_margins,
+    support_halfplanes,
+)
+from hexopt.footsteps.walker import LegGeometry
+
+#: Trust region of the linearisation: |dx|, |dy|, |dz| [m] and |roll|, |pitch| [rad].
+DELTA_MAX = np.array([0.03, 0.03, 0.03, 0.3, 0.3])
+W_WORKSPACE, W_COM, W_LEVEL, W_HEIGHT, W_REG = 1.0, 4.0, 0.05, 4.0, 1e-4
+
+
+def rotation_zyx(roll: float, pitch: float, yaw: float) -> NDArray[np.float64]:
+    """Rotation matrix ``Rz(yaw) Ry(pitch) Rx(roll)`` (base → world)."""
+    cr, sr, cp, sp_, cy, sy = (
+        np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    )  # fmt: skip
+    return np.array(
+        [
+            [cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
+            [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
+            [-sp_, cp * sr, cp * cr],
+        ]
+    )
+
+
+def feet_in_base(
+    feet: NDArray[np.float64], position: NDArray[np.float64], rpy: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """``[n, 3]`` world feet expressed in the base frame of the pose ``(position, rpy)``."""
+    rotation = rotation_zyx(*rpy)
+    return (np.asarray(feet) - position) @ rotation
+
+
+@dataclass(frozen=True)
+class RefinedPose:
+    """Result of :func:`refine_body_pose`.
+
+    Attributes:
+        position: Base position [m].
+        rpy: Roll, pitch, yaw [rad].
+        status: OSQP status (``"solved"``, …).
+        scale: Fraction of the QP step that was accepted (1 full, 0 search pose kept).
+        margin: Smallest stability margin over both polygons at the accepted pose [m].
+
+    """
+
+    position: NDArray[np.float64]
+    rpy: NDArray[np.float64]
+    status: str
+    scale: float
+    margin: float
+
+
+def com_xy(geom: LegGeometry, position: NDArray[np.float64], yaw: float) -> NDArray[np.float64]:
+    """Ground projection [m] of the centre of mass for a level body at ``position``, ``yaw``."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    off = geom.com_offset
+    return np.asarray(position)[:2] + np.array([c * off[0] - s * off[1], s * off[0] + c * off[1]])
+
+
+def terrain_attitude(feet: NDArray[np.float64], yaw: float) -> tuple[float, float, float, float]:
+    """Fit ``z = a x + b y + c`` through the feet; return ``(roll*, pitch*, a, b)`` for ``yaw``."""
+    design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
+    (a, b, _), *_ = np.linalg.lstsq(design, feet[:, 2], rcond=None)
+    slope_x = a * np.cos(yaw) + b * np.sin(yaw)
+    slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
+    return float(np.arctan(slope_y)), float(-np.arctan(slope_x)), float(a), float(b)
+
+
+def refine_body_pose(
+    geom: LegGeometry,
+    feet: NDArray[np.float64],
+    stance_now: NDArray[np.bool_],
+    stance_next: NDArray[np.bool_],
+    position: NDArray[np.float64],
+    yaw: float,
+    margin: float,
+    fix_xy: bool = False,
+) -> RefinedPose:
+    """Refine a level search pose with the body QP (see the module doc).
+
+    Args:
+        geom: The robot's search geometry.
+        feet: ``[n_legs, 3]`` world footholds at the end of the phase [m].
+        stance_now: ``[n_legs]`` feet down during this phase.
+        stance_next: ``[n_legs]`` feet down during the next phase.
+        position: Search pose base position [m].
+        yaw: Search pose yaw [rad].
+        margin: Required stability margin [m].
+        fix_xy: Keep the horizontal position (refine height and attitude only), e.g. for the
+            last phase, which must end in the goal region.
+
+    Returns:
+        The accepted pose; ``scale = 0`` means the QP step was rejected and the search pose kept.
+
+    """
+    position = np.asarray(position, dtype=float)
+    feet = np.asarray(feet, dtype=float)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    rz_t = np.array([[cy, sy, 0.0], [-sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    r = (feet - position) @ rz_t.T  # base-frame feet at the search pose
+    n = len(feet)
+    jac = np.zeros((n, 3, 5))
+    jac[:, :, :3] = -rz_t
+    jac[:, :, 3] = np.stack([np.zeros(n), r[:, 2], -r[:, 1]], axis=1)  # [r]x e_x
+    jac[:, :, 4] = np.stack([-r[:, 2], np.zeros(n), r[:, 0]], axis=1)  # [r]x e_y
+    roll_t, pitch_t, a, b = terrain_attitude(feet, yaw)
+    plane_z = float(np.mean(feet[:, 2]) + a * (position[0] - feet[:, 0].mean()))
+    plane_z += b * (position[1] - feet[:, 1].mean())
+    z_target = plane_z + geom.body_height
+    com0 = com_xy(geom, position, yaw)
+    centre = 0.5 * (polygon_centroid(feet, stance_now) + polygon_centroid(feet, stance_next))
+    # Quadratic cost 0.5 δᵀ P δ + qᵀ δ, from sums of weighted squared residuals J δ - e.
+    rows, targets, weights = [], [], []
+    for k in range(n):
+        rows.append(jac[k])
+        targets.append(geom.nominal_feet[k] - r[k])
+        weights.append(np.full(3, W_WORKSPACE / n))
+    sel = np.zeros((2, 5))
+    sel[0, 0] = sel[1, 1] = 1.0
+    rows += [sel, np.eye(5)[3:5], np.eye(5)[2:3], np.eye(5)]
+    targets += [centre - com0, np.array([roll_t, pitch_t]), np.array([z_target - position[2]])]
+    targets += [np.zeros(5)]
+    weights += [np.full(2, W_COM), np.full(2, W_LEVEL), np.full(1, W_HEIGHT), np.full(5, W_REG)]
+    J, e, w = np.vstack(rows), np.concatenate(targets), np.concatenate(weights)
+    P = 2.0 * J.T @ (w[:, None] * J)
+    q = -2.0 * J.T @ (w * e)
+    cons, upper = [], []
+    for stance in (stance_now, stance_next):
+        A, bvec = support_halfplanes(feet, stance)
+        cons.append(A @ sel)
+        upper.append(bvec - margin - A @ com0)
+    bound = DELTA_MAX.copy()
+    if fix_xy:
+        bound[:2] = 0.0
+    A_all = np.vstack([*cons, np.eye(5)])
+    u_all = np.concatenate([*upper, bound])
+    l_all = np.concatenate([np.full(len(u_all) - 5, -np.inf), -bound])
+    solver = osqp.OSQP()
+    solver.setup(
+        sp.csc_matrix(np.triu(P)), q, sp.csc_matrix(A_all), l_all, u_all,
+        verbose=False, eps_abs=1e-7, eps_rel=1e-7, polishing=False,
+    )  # fmt: skip
+    result = solver.solve(raise_error=False)
+    status = str(result.info.status)
+    delta = np.asarray(result.x, dtype=float) if status == "solved" else np.zeros(5)
+    if not np.all(np.isfinite(delta)):
+        delta, status = np.zeros(5), "non-finite"
+    for scale in (1.0, 0.5, 0.25, 0.0):
+        d = delta * scale
+        pos = position + d[:3]
+        rpy = np.array([d[3], d[4], yaw])
+        ok, worst = _feasible(geom, feet, stance_now, stance_next, pos, rpy, margin)
+        if ok or scale == 0.0:
+            return RefinedPose(pos, rpy, status, scale, worst)
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _feasible(
+    geom: LegGeometry,
+    feet: NDArray[np.float64],
+    stance_now: NDArray[np.bool_],
+    stance_next: NDArray[np.bool_],
+    position: NDArray[np.float64],
+    rpy: NDArray[np.float64],
+    margin: float,
+) -> tuple[bool, float]:
+    local = feet_in_base(feet, position, rpy)
+    reach_ok = bool(geom.reach.contains(np.arange(geom.n_legs), local).all())
+    com = com_xy(geom, position, float(rpy[2]))
+    margins = stability_margins(
+        np.stack([feet, feet]), np.stack([stance_now, stance_next]), np.stack([com, com])
+    )
+    worst = float(margins.min())
+    return reach_ok and worst >= margin - 1e-9, worst

@@ -1,0 +1,567 @@
+r"""The footstep search: beam search over a body-pose lattice × foothold choices.
+
+**Why beam search, not A\*.** A state is the body pose plus all six footholds; from each state
+the lattice offers ~10–20 body poses and, per pose, every combination of the swing legs'
+candidate footholds (hundreds of children). An admissible A\* heuristic can only count the
+phases still needed (foothold costs are unknown ahead), so on real cost maps A\* expands a
+near-exhaustive front of states that differ by a few centimetres before it commits, and its
+time grows exponentially with plan length. Beam search keeps the ``beam_width`` best states
+per phase (ranked by cost so far + that same phase-count estimate), so its work is linear in
+the plan length and bounded per phase (predictable, which the ≤ 125 ms target for 30 steps
+needs), and it is complete enough in practice at widths 4–8. It is not optimal and not
+complete: when every state of a layer is a dead end the search stops and reports how far it
+got and why — it never loops (``max_phases``, ``stall_phases``).
+
+**Per phase** ``k`` (gait swing group ``G_k``): the body moves to a lattice pose (advances
+toward the goal, sideways offsets, a yaw step toward the goal heading; height = nominal above
+the feet, biased towards the lowest foot); the stance feet must stay reachable from the new
+pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map
+value + distance from its nominal foothold; within a stride of its old foothold; step height
+≤ ``max_step_height``; the foot stays on its own side); every combination is checked for foot
+spacing ≥ ``min_foot_distance``, no crossing of neighbouring legs, and static stability: the
+centre of mass at the new pose is inside the support polygon of phase ``k``'s stance feet
+*and* of phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in
+a straight line inside phase ``k+1``'s polygon, which
+is convex, so the robot may freeze at any instant without tipping.
+
+**Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
+``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
+· max(0, 2m − margin)/m + ``w_turn`` · |Δyaw| + ``w_lateral`` · |sideways offset| / largest
+advance; the ranking adds ``w_phase`` × the phases still needed at full stride.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from itertools import product
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexopt.errors import PlanningError
+from hexopt.footsteps.candidates import FootholdCandidates
+from hexopt.footsteps.options import PlannerOptions
+from hexopt.footsteps.support import stability_margins
+from hexopt.footsteps.walker import REACH_HALF_EXTENT, LegGeometry
+from hexopt.gait.schedule import Gait
+from hexopt.terrain.heightmap import HeightMap
+
+REASONS = (
+    "stance foot out of reach",
+    "no reachable foothold for a swing leg",
+    "feet too close or legs crossing",
+    "centre of mass outside the support polygon",
+)
+
+
+@dataclass(eq=False)
+class SearchNode:
+    """A state of the search: the situation at the end of ``phase`` phases.
+
+    Attributes:
+        phase: Number of phases done.
+        feet: ``[n_legs, 3]`` world footholds [m].
+        feet_cost: ``[n_legs]`` cost-map value of each foothold.
+        body: ``[4]`` level body pose ``(x, y, z, yaw)`` [m, rad].
+        g: Cost so far.
+        f: Ranking value (cost so far + estimate of the rest).
+        margin: Stability margin of the step that led here [m].
+        dist: Distance of the body from the goal centre [m].
+        parent: The state before.
+
+    """
+
+    phase: int
+    feet: NDArray[np.float64]
+    feet_cost: NDArray[np.float64]
+    body: NDArray[np.float64]
+    g: float
+    f: float
+    margin: float
+    dist: float
+    parent: SearchNode | None = None
+
+    def path(self) -> list[SearchNode]:
+        """States from the start to this one."""
+        nodes: list[SearchNode] = []
+        node: SearchNode | None = self
+        while node is not None:
+            nodes.append(node)
+            node = node.parent
+        return nodes[::-1]
+
+
+@dataclass
+class SearchStats:
+    """Counters of a search: work done and why children were rejected."""
+
+    nodes_expanded: int = 0
+    children_generated: int = 0
+    layers: int = 0
+    rejections: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
+    last_layer: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """A successful search: the states from start to goal and the search's counters."""
+
+    path: tuple[SearchNode, ...]
+    stats: SearchStats
+    stride: float
+    time: float
+
+
+@dataclass(frozen=True)
+class SearchFailure:
+    """Why and where a search stopped; carried by the :class:`PlanningError` it raises."""
+
+    reason: str
+    furthest: SearchNode | None
+    stats: SearchStats
+    start_distance: float
+
+
+@dataclass(frozen=True)
+class Goal:
+    """Goal region: centre ``(x, y)`` [m], radius ``tolerance`` [m], optional ``yaw`` [rad]."""
+
+    x: float
+    y: float
+    tolerance: float = 0.1
+    yaw: float | None = None
+
+
+def _wrap(angle: NDArray[np.float64] | float) -> Any:
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+def _rot(yaw: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``[..., 2, 2]`` planar rotations."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+class FootstepSearch:
+    """Beam search for one robot, gait and cost map (see the module doc).
+
+    Args:
+        terrain: Height map.
+        cost: ``[ny, nx]`` foothold cost in [0, 1].
+        valid: ``[ny, nx]`` where the cost is known.
+        candidates: Foothold candidates (:func:`hexopt.footsteps.candidates.foothold_candidates`).
+        geom: The robot's search geometry.
+        gait: The contact schedule.
+        options: Planner options.
+
+    """
+
+    def __init__(
+        self,
+        terrain: HeightMap,
+        cost: NDArray[np.float64],
+        valid: NDArray[np.bool_],
+        candidates: FootholdCandidates,
+        geom: LegGeometry,
+        gait: Gait,
+        options: PlannerOptions,
+    ) -> None:
+        if tuple(gait.leg_names) != tuple(geom.leg_names):
+            raise PlanningError(
+                f"gait legs {gait.leg_names} differ from the robot's {geom.leg_names}",
+                hint="build the gait from the robot's leg names",
+            )
+        self.terrain, self.cost, self.valid = terrain, cost, valid
+        self.cands, self.geom, self.gait, self.opt = candidates, geom, gait, options
+        self.stride = options.stride if options.stride is not None else geom.default_stride()
+        self.dmax = self.stride / gait.n_phases
+        n = geom.n_legs
+        self.legs = np.arange(n)
+        self.front = np.array([a for a, _ in geom.neighbours], dtype=np.int64)
+        self.back = np.array([b for _, b in geom.neighbours], dtype=np.int64)
+        self.iu = np.triu_indices(n, 1)
+        self.window = max(REACH_HALF_EXTENT[0], REACH_HALF_EXTENT[1]) + 0.01
+
+    # --- start state ---------------------------------------------------------------------------
+
+    def start_node(self, x: float, y: float, yaw: float, goal: Goal) -> SearchNode:
+        """Build the standing state at ``(x, y, yaw)``: nominal feet projected on the terrain.
+
+        Raises:
+            PlanningError: feet off the map, unreachable, or not statically stable.
+
+        """
+        geom = self.geom
+        xy = np.array([x, y]) + geom.nominal_feet[:, :2] @ _rot(np.array(yaw)).T
+        inside = self.terrain.contains(xy[:, 0], xy[:, 1])
+        if not inside.all():
+            leg = geom.leg_names[int(np.flatnonzero(~inside)[0])]
+            raise PlanningError(
+                f"start pose ({x:.3f}, {y:.3f}) m puts the {leg} foot at "
+                f"({xy[~inside][0, 0]:.3f}, {xy[~inside][0, 1]:.3f}) m, off the height map "
+                f"{tuple(round(v, 3) for v in self.terrain.extent)}",
+                furthest=SearchFailure("start off the map", None, SearchStats(), np.nan),
+                hint="move [start] onto the map, at least one leg span from its edge",
+            )
+        z = self.terrain.height(xy[:, 0], xy[:, 1])
+        feet = np.column_stack([xy, z])
+        body = np.array([x, y, float(z.mean()) + geom.body_height, yaw])
+        dist = float(np.hypot(goal.x - x, goal.y - y))
+        node = SearchNode(0, feet, self._foot_costs(feet), body, 0.0, 0.0, np.inf, dist)
+        local = self._local(feet[None], body[None])[0]
+        reach_ok = geom.reach.contains(self.legs, local)
+        if not reach_ok.all():
+            leg = geom.leg_names[int(np.flatnonzero(~reach_ok)[0])]
+            raise PlanningError(
+                f"the robot cannot stand at the start pose: the {leg} foot cannot reach the "
+                "terrain below its nominal foothold",
+                furthest=SearchFailure("start not standable", node, SearchStats(), dist),
+                hint="move [start] to more level ground",
+            )
+        margin = float(stability_margins(feet, ~self.gait.swing_mask(0), self._com(body[None])[0]))
+        if margin < self.opt.stability_margin:
+            raise PlanningError(
+                f"the start stance is not statically stable for the first phase "
+                f"(margin {margin:.3f} m < {self.opt.stability_margin} m)",
+                furthest=SearchFailure("start not stable", node, SearchStats(), dist),
+                hint="lower planner.stability_margin or start on more level ground",
+            )
+        node.margin = margin
+        node.f = self._heuristic(dist, goal)
+        return node
+
+    def _foot_costs(self, feet: NDArray[np.float64]) -> NDArray[np.float64]:
+        iy, ix = self.terrain.cell_of(feet[:, 0], feet[:, 1])
+        return np.where(self.valid[iy, ix], self.cost[iy, ix], 1.0)
+
+    # --- geometry helpers ----------------------------------------------------------------------
+
+    def _local(self, feet: NDArray[np.float64], body: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Feet ``[B, m, 3]`` in the level base frames of bodies ``[B, 4]``."""
+        d = feet - body[:, None, :3]
+        c, s = np.cos(body[:, 3])[:, None], np.sin(body[:, 3])[:, None]
+        return np.stack(
+            [c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], d[..., 2]], -1
+        )
+
+    def _com(self, body: NDArray[np.float64]) -> NDArray[np.float64]:
+        off = self.geom.com_offset
+        c, s = np.cos(body[:, 3]), np.sin(body[:, 3])
+        return body[:, :2] + np.stack([c * off[0] - s * off[1], s * off[0] + c * off[1]], -1)
+
+    def _window(
+        self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64]
+    ) -> NDArray[np.int64]:
+        """Candidates within a stride of a swing foot and near its nominal foothold."""
+        r = self.stride
+        lo = np.maximum(old_xy - r, nominal_xy.min(axis=0) - self.window)
+        hi = np.minimum(old_xy + r, nominal_xy.max(axis=0) + self.window)
+        found = [self.cands.window(a[0], b[0], a[1], b[1]) for a, b in zip(lo, hi)]
+        return np.unique(np.concatenate(found)) if found else np.zeros(0, np.int64)
+
+    def _body_z(self, feet: NDArray[np.float64]) -> float:
+        """Body height [m]: nominal above the mean of the mean and the lowest foot height.
+
+        Biased low because a leg reaches further up than down from its nominal posture.
+        """
+        z = feet[:, 2]
+        return float(0.5 * (z.mean() + z.min()) + self.geom.body_height)
+
+    def _heuristic(self, dist: float | NDArray[np.float64], goal: Goal) -> Any:
+        return self.opt.w_phase * np.maximum(0.0, dist - goal.tolerance) / self.dmax
+
+    def _at_goal(self, dist: NDArray[np.float64], yaw: NDArray[np.float64], goal: Goal) -> Any:
+        ok = dist <= goal.tolerance
+        if goal.yaw is not None:
+            ok &= np.abs(_wrap(yaw - goal.yaw)) <= max(self.opt.max_turn, 0.05)
+        return ok
+
+    # --- expansion -----------------------------------------------------------------------------
+
+    def _body_lattice(
+        self, node: SearchNode, goal: Goal
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return candidate body poses ``[B, 4]`` after the next phase, and sideways offsets.
+
+        The heights are filled in later; the offsets ``[B]`` are in units of the largest advance.
+        """
+        pos, yaw = node.body[:2], float(node.body[3])
+        to_goal = np.array([goal.x, goal.y]) - pos
+        dist = float(np.linalg.norm(to_goal))
+        u = to_goal / dist if dist > 1e-9 else np.array([np.cos(yaw), np.sin(yaw)])
+        v = np.array([-u[1], u[0]])
+        reach = min(self.dmax, dist)
+        advances = sorted({round(a * reach, 6) for a in self.opt.advance_fractions})
+        laterals = sorted({round(o * self.dmax, 6) for o in self.opt.lateral_offsets})
+        heading = float(np.arctan2(u[1], u[0]))
+        if goal.yaw is not None and dist < self.stride:
+            heading = goal.yaw
+        dyaw = float(np.clip(_wrap(heading - yaw), -self.opt.max_turn, self.opt.max_turn))
+        yaws = [yaw] if abs(dyaw) < 1e-3 else [yaw, yaw + dyaw]
+        poses = [
+            (*(pos + a * u + lat * v), 0.0, y_, abs(lat) / self.dmax)
+            for a, lat, y_ in product(advances, laterals, yaws)
+            if a > 0 or lat != 0 or y_ != yaw
+        ]
+        lattice = np.array(poses, dtype=float).reshape(-1, 5)
+        return lattice[:, :4].copy(), lattice[:, 4].copy()
+
+    def expand(self, node: SearchNode, goal: Goal, stats: SearchStats) -> list[SearchNode]:
+        """Children of ``node`` after the next phase, best first (at most ``beam_width``)."""
+        opt, geom, gait = self.opt, self.geom, self.gait
+        stats.nodes_expanded += 1
+        swing = gait.swing_mask(node.phase)
+        stance_next = ~gait.swing_mask(node.phase + 1)
+        S = np.flatnonzero(swing)
+        T = np.flatnonzero(~swing)
+        body, lateral = self._body_lattice(node, goal)
+        if len(body) == 0 or len(S) == 0:
+            return self._all_stance_children(node, body, lateral, goal, stats) if len(body) else []
+        B, L = len(body), len(S)
+        nominal_xy = body[:, None, :2] + np.einsum(
+            "bij,lj->bli", _rot(body[:, 3]), geom.nominal_feet[S, :2]
+        )
+        body[:, 2] = self._body_z(node.feet)
+        # Stance feet must stay reachable.
+        stance_local = self._local(np.broadcast_to(node.feet[T], (B, len(T), 3)), body)
+        stance_ok = geom.reach.contains(T[None, :], stance_local).all(axis=1)
+        stats.last_layer[REASONS[0]] += int((~stance_ok).sum())
+        # Candidate footholds of each swing leg at each pose.
+        idx = self._window(node.feet[S, :2], nominal_xy)
+        if len(idx) == 0 or not stance_ok.any():
+            stats.last_layer[REASONS[1]] += B * L if len(idx) == 0 else 0
+            return []
+        pts, pcost = self.cands.points[idx], self.cands.cost[idx]
+        local = self._local(np.broadcast_to(pts, (B, len(idx), 3)), body)  # [B, C, 3]
+        local = np.broadcast_to(local[:, None], (B, L, len(idx), 3))
+        ok = geom.reach.contains(S[None, :, None], local)
+        ok &= np.abs(pts[None, None, :, 2] - node.feet[S][None, :, None, 2]) <= opt.max_step_height
+        old = node.feet[S]
+        step = (pts[None, :, 0] - old[:, None, 0]) ** 2 + (pts[None, :, 1] - old[:, None, 1]) ** 2
+        ok &= (step <= self.stride**2)[None]
+        ok &= local[..., 1] * geom.side[S][None, :, None] >= 0.5 * opt.min_foot_distance
+        nom = geom.nominal_feet[S]
+        dev = (local[..., 0] - nom[None, :, None, 0]) ** 2 + (
+            local[..., 1] - nom[None, :, None, 1]
+        ) ** 2
+        score = opt.w_foothold * pcost[None, None, :] + opt.w_nominal * dev / (self.stride / 2) ** 2
+        score = np.where(ok, score, np.inf)
+        K = min(opt.candidates_per_leg, len(idx))
+        top = np.argpartition(score, K - 1, axis=2)[..., :K]  # [B, L, K]
+        top_score = np.take_along_axis(score, top, axis=2)
+        no_foot = ~np.isfinite(top_score[..., 0]) & stance_ok[:, None]
+        stats.last_layer[REASONS[1]] += int(no_foot.sum())
+        combos = np.array(list(product(range(K), repeat=L)), dtype=np.int64)  # [M, L]
+        chosen = top[:, np.arange(L)[None, :], combos]  # [B, M, L]
+        csum = top_score[:, np.arange(L)[None, :], combos].sum(-1)  # [B, M]
+        alive = np.isfinite(csum) & stance_ok[:, None]
+        bi, mi = np.nonzero(alive)
+        if len(bi) == 0:
+            return []
+        feet = np.repeat(node.feet[None], len(bi), axis=0)
+        feet[:, S] = pts[chosen[bi, mi]]
+        costs = np.repeat(node.feet_cost[None], len(bi), axis=0)
+        costs[:, S] = pcost[chosen[bi, mi]]
+        # Spacing and crossing.
+        i, j = self.iu
+        spacing = np.sqrt(
+            (feet[:, i, 0] - feet[:, j, 0]) ** 2 + (feet[:, i, 1] - feet[:, j, 1]) ** 2
+        ).min(axis=1)
+        flocal = self._local(feet, body[bi])
+        order_ok = (
+            (flocal[:, self.front, 0] - flocal[:, self.back, 0] >= 0.5 * opt.min_foot_distance).all(
+                1
+            )
+            if len(self.front)
+            else np.ones(len(bi), bool)
+        )
+        geo_ok = (spacing >= opt.min_foot_distance) & order_ok
+        stats.last_layer[REASONS[2]] += int((~geo_ok).sum())
+        # Static stability now (stance feet of this phase) and next (with the new footholds).
+        com = self._com(body)
+        m_now = stability_margins(np.broadcast_to(node.feet[T], (B, len(T), 3)), True, com)
+        m_next = stability_margins(feet[:, stance_next], True, com[bi])
+        margin = np.minimum(m_now[bi], m_next)
+        stable = margin >= opt.stability_margin
+        stats.last_layer[REASONS[3]] += int((geo_ok & ~stable).sum())
+        keep = np.flatnonzero(geo_ok & stable)
+        if len(keep) == 0:
+            return []
+        sm = opt.stability_margin
+        dist = np.hypot(goal.x - body[bi[keep], 0], goal.y - body[bi[keep], 1])
+        g = (
+            node.g
+            + opt.w_phase
+            + csum[bi[keep], mi[keep]]
+            + opt.w_stability * np.maximum(0.0, 2 * sm - margin[keep]) / sm
+            + opt.w_turn * np.abs(_wrap(body[bi[keep], 3] - node.body[3]))
+            + opt.w_lateral * lateral[bi[keep]]
+        )
+        f = g + self._heuristic(dist, goal)
+        stats.children_generated += len(keep)
+        best = keep[np.argsort(f, kind="stable")[: opt.beam_width]]
+        order = np.argsort(f, kind="stable")[: opt.beam_width]
+        return [
+            SearchNode(
+                node.phase + 1,
+                feet[j],
+                costs[j],
+                body[bi[j]].copy(),
+                float(g[o]),
+                float(f[o]),
+                float(margin[j]),
+                float(dist[o]),
+                node,
+            )  # fmt: skip
+            for j, o in zip(best, order)
+        ]
+
+    def _all_stance_children(
+        self,
+        node: SearchNode,
+        body: NDArray[np.float64],
+        lateral: NDArray[np.float64],
+        goal: Goal,
+        stats: SearchStats,
+    ) -> list[SearchNode]:
+        """Children of a phase with every foot down: only the body moves."""
+        body[:, 2] = self._body_z(node.feet)
+        local = self._local(np.broadcast_to(node.feet, (len(body), *node.feet.shape)), body)
+        ok = self.geom.reach.contains(self.legs[None], local).all(axis=1)
+        stats.last_layer[REASONS[0]] += int((~ok).sum())
+        com = self._com(body)
+        feet = np.broadcast_to(node.feet, (len(body), *node.feet.shape))
+        margin = np.minimum(
+            stability_margins(feet, np.ones(self.geom.n_legs, bool), com),
+            stability_margins(feet, ~self.gait.swing_mask(node.phase + 1), com),
+        )
+        stable = margin >= self.opt.stability_margin
+        stats.last_layer[REASONS[3]] += int((ok & ~stable).sum())
+        keep = np.flatnonzero(ok & stable)
+        dist = np.hypot(goal.x - body[keep, 0], goal.y - body[keep, 1])
+        g = node.g + self.opt.w_phase + self.opt.w_lateral * lateral[keep]
+        g = g + self.opt.w_turn * np.abs(_wrap(body[keep, 3] - node.body[3]))
+        f = g + self._heuristic(dist, goal)
+        order = np.argsort(f, kind="stable")[: self.opt.beam_width]
+        stats.children_generated += len(keep)
+        return [
+            SearchNode(
+                node.phase + 1,
+                node.feet.copy(),
+                node.feet_cost.copy(),
+                body[keep[o]].copy(),
+                float(g[o]),
+                float(f[o]),
+                float(margin[keep[o]]),
+                float(dist[o]),
+                node,
+            )  # fmt: skip
+            for o in order
+        ]
+
+    # --- the beam ------------------------------------------------------------------------------
+
+    def run(
+        self, start: tuple[float, float, float], goal: Goal, progress: Any = None
+    ) -> SearchResult:
+        """Search from ``start = (x, y, yaw)`` to ``goal``.
+
+        Args:
+            start: Start pose ``(x [m], y [m], yaw [rad])``.
+            goal: Goal region.
+            progress: Optional tqdm-like bar (``update(n)``, ``set_postfix_str``).
+
+        Raises:
+            PlanningError: the goal is off the map, the start is not standable, or the beam
+                died out / stalled / hit ``max_phases`` (``error.furthest`` is the
+                :class:`SearchFailure`).
+
+        """
+        t0 = time.perf_counter()
+        if not self.terrain.contains(goal.x, goal.y):
+            raise PlanningError(
+                f"goal ({goal.x:.3f}, {goal.y:.3f}) m is off the height map "
+                f"{tuple(round(v, 3) for v in self.terrain.extent)}",
+                furthest=SearchFailure("goal off the map", None, SearchStats(), np.nan),
+                hint="move [goal] onto the map (the feet need a leg span of map around it)",
+            )
+        node = self.start_node(*start, goal)
+        stats = SearchStats()
+        beam, furthest = [node], node
+        best_dist, stalled = node.dist, 0
+        start_dist = node.dist
+        if self._at_goal(np.array(node.dist), np.array(node.body[3]), goal):
+            return SearchResult((node,), stats, self.stride, time.perf_counter() - t0)
+        reason = f"no plan within max_phases={self.opt.max_phases} phases"
+        for _ in range(self.opt.max_phases):
+            stats.last_layer = dict.fromkeys(REASONS, 0)
+            children: dict[tuple[Any, ...], SearchNode] = {}
+            for parent in beam:
+                for child in self.expand(parent, goal, stats):
+                    key = (
+                        *np.round(child.body[[0, 1]] / 0.005).astype(int),
+                        int(np.round(child.body[3] / 0.01)),
+                        *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
+                    )
+                    if key not in children or child.f < children[key].f:
+                        children[key] = child
+            for reason_key, count in stats.last_layer.items():
+                stats.rejections[reason_key] += count
+            stats.layers += 1
+            if progress is not None:
+                progress.update(1)
+            if not children:
+                worst = max(stats.last_layer, key=lambda r: stats.last_layer[r])
+                reason = f"every next step was rejected (mostly: {worst})"
+                break
+            beam = sorted(children.values(), key=lambda c: c.f)[: self.opt.beam_width]
+            reached = [
+                c for c in beam if self._at_goal(np.array(c.dist), np.array(c.body[3]), goal)
+            ]
+            if reached:
+                best = min(reached, key=lambda c: c.g)
+                return SearchResult(
+                    tuple(best.path()), stats, self.stride, time.perf_counter() - t0
+                )
+            lead = min(beam, key=lambda c: c.dist)
+            if lead.dist < furthest.dist:
+                furthest = lead
+            if progress is not None:
+                progress.set_postfix_str(f"{lead.dist:.2f} m to go")
+            if lead.dist < best_dist - 0.01:
+                best_dist, stalled = lead.dist, 0
+            else:
+                stalled += 1
+                if stalled >= self.opt.stall_phases:
+                    reason = f"no progress for {stalled} phases (a dead end)"
+                    break
+        failure = SearchFailure(reason, furthest, stats, start_dist)
+        raise PlanningError(_failure_message(failure, goal), furthest=failure, hint=_hint(stats))
+
+
+def _failure_message(failure: SearchFailure, goal: Goal) -> str:
+    node = failure.furthest
+    assert node is not None
+    done = 100.0 * (1.0 - node.dist / failure.start_distance) if failure.start_distance else 0.0
+    counts = ", ".join(f"{k}: {v}" for k, v in failure.stats.last_layer.items() if v)
+    return (
+        f"footstep search found no path to the goal ({goal.x:.2f}, {goal.y:.2f}) m: "
+        f"{failure.reason}; furthest state after {node.phase} phases has the body at "
+        f"({node.body[0]:.3f}, {node.body[1]:.3f}) m, {node.dist:.3f} m from the goal "
+        f"({done:.0f} % of the way); {failure.stats.nodes_expanded} nodes expanded"
+        + (f"; rejections in the last layer: {counts}" if counts else "")
+    )
+
+
+def _hint(stats: SearchStats) -> str:
+    worst = max(stats.last_layer, key=lambda r: stats.last_layer[r])
+    if stats.last_layer[worst] == 0:
+        return "the goal may be too far or the beam too narrow: raise planner.beam_width"
+    return {
+        REASONS[0]: "the body cannot follow the terrain: try another body_height or path",
+        REASONS[1]: "no safe cell within reach: the gap or rough patch is wider than a stride",
+        REASONS[2]: "lower planner.min_foot_distance or raise candidates_per_leg",
+        REASONS[3]: "lower planner.stability_margin or use a gait with more feet down",
+    }[worst]

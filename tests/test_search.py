@@ -1,0 +1,173 @@
+"""Footstep search on generated terrains with a known answer, checked independently."""
+
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+from hexopt.errors import PlanningError
+from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
+from hexopt.footsteps.geometric_cost import geometric_cost
+from hexopt.footsteps.options import PlannerOptions
+from hexopt.footsteps.plan import FootstepPlan
+from hexopt.footsteps.planner import plan_footsteps
+from hexopt.footsteps.search import Goal, SearchFailure
+from hexopt.footsteps.walker import LegGeometry
+from hexopt.gait import GaitOptions, make_gait
+from hexopt.robot import load_robot
+from hexopt.terrain import make_terrain
+
+MARGIN = 0.02
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("snake_monster")
+
+
+@pytest.fixture(scope="module")
+def geom(robot):
+    return LegGeometry.from_robot(robot)
+
+
+def plan_on(robot, geom, hm, goal, gait="tripod", cost=None, **options):
+    gait = make_gait(GaitOptions(type=gait), robot.leg_names, robot.hip_positions)
+    cost = geometric_cost(hm, floor=-0.05) if cost is None else cost
+    opts = PlannerOptions(stability_margin=MARGIN, **options)
+    return plan_footsteps(hm, cost, None, geom, gait, (0.0, 0.0, 0.0), goal, opts)
+
+
+def new_footholds(plan):
+    """[m, 3] footholds placed by swing legs, over the whole plan."""
+    idx = {leg: k for k, leg in enumerate(plan.leg_names)}
+    return np.array([p.footholds[idx[leg]] for p in plan.phases for leg in p.swing_legs])
+
+
+def com_xy(geom, body):
+    R = rotation_zyx(*body.rpy)
+    return (np.asarray(body.position) + R @ geom.com_offset)[:2]
+
+
+def hull_margin(points, p):
+    hull = ConvexHull(points[:, :2])
+    return float(np.min(-(hull.equations[:, :2] @ p + hull.equations[:, 2])))
+
+
+def check_plan(plan, robot, geom, hm, goal):
+    """Independent checks of the plan contract with the robot's IK and scipy hulls."""
+    legs = list(plan.leg_names)
+    bodies = [plan.initial_body] + [p.body for p in plan.phases]
+    for k, phase in enumerate(plan.phases):
+        before = plan.footholds_before(k)
+        stance = np.array([leg not in phase.swing_legs for leg in legs])
+        assert np.array_equal(phase.footholds[stance], before[stance]), "a stance foot moved"
+        assert phase.footholds[:, 2] == pytest.approx(hm.height(*phase.footholds[:, :2].T))
+        for body, feet in ((bodies[k], before), (phase.body, phase.footholds)):
+            local = feet_in_base(feet, np.asarray(body.position), np.asarray(body.rpy))
+            for j, leg in enumerate(legs):
+                assert robot.leg_ik(leg, local[j]).reachable, f"phase {k}: {leg} unreachable"
+            assert hull_margin(feet[stance], com_xy(geom, body)) >= MARGIN - 1e-6
+        d = np.linalg.norm(phase.footholds[:, None, :2] - phase.footholds[None, :, :2], axis=-1)
+        np.fill_diagonal(d, np.inf)
+        assert d.min() >= 0.08 - 1e-9
+    end = np.asarray(plan.phases[-1].body.position)
+    assert np.hypot(end[0] - goal.x, end[1] - goal.y) <= goal.tolerance + 1e-9
+
+
+def test_flat_ground_gives_a_regular_tripod(robot, geom):
+    """On flat ground the plan alternates the two tripods, walks straight (yaw 0, y ≈ 0) and
+    every leg takes the same forward step in the steady state."""
+    hm = make_terrain("flat", length=2.5)
+    goal = Goal(1.5, 0.0, 0.05)
+    plan = plan_on(robot, geom, hm, goal, cost=np.zeros(hm.shape))
+    check_plan(plan, robot, geom, hm, goal)
+    groups = [frozenset(p.swing_legs) for p in plan.phases]
+    assert all(a != b for a, b in zip(groups, groups[1:])) and len(set(groups)) == 2
+    assert all(p.body.rpy[2] == 0.0 for p in plan.phases)
+    assert max(abs(p.body.position[1]) for p in plan.phases) < 0.03
+    steps = []
+    for k, p in enumerate(plan.phases[2:-2], start=2):
+        moved = p.footholds - plan.footholds_before(k)
+        swing = [plan.leg_names.index(leg) for leg in p.swing_legs]
+        steps += moved[swing, 0].tolist()
+        assert np.abs(moved[swing, 1]).max() < 1e-9
+    assert min(steps) > 0 and max(steps) - min(steps) <= 0.031
+    assert plan.meta["body_qp"]["refined"] == len(plan.phases)
+
+
+def test_every_foothold_on_a_stone(robot, geom):
+    """Where only the stones are safe, every chosen foothold is on a stone top."""
+    hm = make_terrain("stepping_stones", length=2.5, stone_size=0.12, spacing=0.16, depth=0.1)
+    cost = np.where(geometric_cost(hm) < 1.0, 0.0, 1.0)
+    cost[hm.heights < -0.01] = 1.0
+    goal = Goal(1.2, 0.0, 0.1)
+    plan = plan_on(robot, geom, hm, goal, cost=cost, stride=0.2)
+    check_plan(plan, robot, geom, hm, goal)
+    feet = new_footholds(plan)
+    iy, ix = hm.cell_of(feet[:, 0], feet[:, 1])
+    assert (cost[iy, ix] == 0.0).all() and (feet[:, 2] == 0.0).all()
+    assert feet[:, 0].max() > 1.2  # the robot really crossed the stone field
+
+
+def test_gap_is_stepped_over(robot, geom):
+    """A trench narrower than a stride is crossed by every leg without a foothold in it."""
+    hm = make_terrain("gap", length=2.5, start_x=0.6, gap_width=0.1, depth=0.3)
+    goal = Goal(1.4, 0.0, 0.1)
+    plan = plan_on(robot, geom, hm, goal, stride=0.2)
+    check_plan(plan, robot, geom, hm, goal)
+    feet = new_footholds(plan)
+    assert not ((feet[:, 0] > 0.6 - 0.02) & (feet[:, 0] < 0.7 + 0.02)).any()
+    assert (plan.phases[-1].footholds[:, 0] > 0.7).all()
+
+
+def test_stairs_feet_on_treads_not_edges(robot, geom):
+    """On 4 cm stairs every foothold is on a tread, at least 2 cm from a riser edge."""
+    start, tread, n = 0.5, 0.2, 4
+    hm = make_terrain("stairs", length=2.8, riser=0.04, tread=tread, start_x=start, n_steps=n)
+    goal = Goal(1.6, 0.0, 0.1)
+    plan = plan_on(robot, geom, hm, goal, stride=0.2)
+    check_plan(plan, robot, geom, hm, goal)
+    feet = new_footholds(plan)
+    edges = start + tread * np.arange(n)
+    assert np.abs(feet[:, 0:1] - edges[None, :]).min() >= 0.02
+    assert plan.phases[-1].footholds[:, 2].min() == pytest.approx(0.16)
+
+
+def test_impossible_goal_is_reported_not_looped(robot, geom):
+    """Behind a 0.5 m trench the search stops with a PlanningError saying how far it got."""
+    hm = make_terrain("gap", length=2.5, start_x=0.6, gap_width=0.5, depth=0.3)
+    with pytest.raises(PlanningError) as info:
+        plan_on(robot, geom, hm, Goal(1.5, 0.0, 0.1))
+    failure = info.value.furthest
+    assert isinstance(failure, SearchFailure) and failure.furthest is not None
+    assert failure.furthest.body[0] < 0.6 and failure.stats.nodes_expanded < 400
+    assert "furthest state" in info.value.message and info.value.hint
+    assert info.value.exit_code != 0
+
+
+def test_goal_off_the_map(robot, geom):
+    """A goal off the height map is a PlanningError naming the map extent."""
+    hm = make_terrain("flat", length=2.0)
+    with pytest.raises(PlanningError, match="off the height map"):
+        plan_on(robot, geom, hm, Goal(5.0, 0.0, 0.1))
+
+
+@pytest.mark.parametrize("gait, duty", [("ripple", 2 / 3), ("wave", 5 / 6)])
+def test_other_gaits_plan_and_keep_more_feet_down(robot, geom, gait, duty):
+    """Ripple and wave plans reach the goal with 4 and 5 feet down in every phase."""
+    hm = make_terrain("flat", length=2.0)
+    goal = Goal(0.5, 0.0, 0.05)
+    plan = plan_on(robot, geom, hm, goal, gait=gait, cost=np.zeros(hm.shape))
+    check_plan(plan, robot, geom, hm, goal)
+    down = {6 - len(p.swing_legs) for p in plan.phases}
+    assert down == {round(6 * duty)}
+
+
+def test_plan_json_round_trip(robot, geom, tmp_path):
+    """A saved plan loads back with the same phases, footholds and body poses."""
+    hm = make_terrain("flat", length=2.0)
+    plan = plan_on(robot, geom, hm, Goal(0.4, 0.0, 0.05), cost=np.zeros(hm.shape))
+    back = FootstepPlan.load(plan.save(tmp_path / "plan.json"))
+    assert back.leg_names == plan.leg_names and len(back.phases) == len(plan.phases)
+    for a, b in zip(plan.phases, back.phases):
+        assert np.array_equal(a.footholds, b.footholds) and a.body == b.body
+    assert back.meta["nodes_expanded"] == plan.meta["nodes_expanded"]
