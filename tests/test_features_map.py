@@ -70,15 +70,16 @@ def test_float32_map_is_accurate_and_shift_invariant():
 
 
 def test_tiles_bands_and_out_agree(tmp_path):
-    """Tile size does not change the result; feature_bands and out= (a memmap) give the same."""
+    """Tile size and thread count do not change the result; nor do feature_bands and out=."""
     hm = make_terrain("fractal", length=0.6, width=0.4, seed=2)
-    ref = feature_map(hm, BANK, 50.0, tile=8)
+    ref = feature_map(hm, BANK, 50.0, tile=8, workers=1)
     assert np.array_equal(feature_map(hm, BANK, 50.0, tile=300), ref, equal_nan=True)
+    assert np.array_equal(feature_map(hm, BANK, 50.0, tile=8, workers=3), ref, equal_nan=True)
     mm = np.lib.format.open_memmap(tmp_path / "f.npy", "w+", np.float32, ref.shape)
     feature_map(hm, BANK, 50.0, tile=16, out=mm)
     assert np.array_equal(mm, ref, equal_nan=True)
     rows_seen = []
-    for rows, block in feature_bands(hm, BANK, 50.0, tile=16):
+    for rows, block in feature_bands(hm, BANK, 50.0, tile=16, workers=2):
         assert np.array_equal(block, ref[rows], equal_nan=True)
         rows_seen.extend(range(rows.start, rows.stop))
     assert rows_seen == list(range(5, hm.ny - 5))
@@ -110,6 +111,7 @@ def test_stair_edge_is_seen_by_step_templates():
         ({"spec": PatchSpec(size=9)}, ConfigError, "size"),
         ({"tile": 0}, ConfigError, "tile"),
         ({"dtype": np.int32}, ConfigError, "dtype"),
+        ({"workers": 0}, ConfigError, "workers"),
         ({"out": np.empty((2, 2, 2), np.float32)}, ConfigError, "out"),
     ],
 )

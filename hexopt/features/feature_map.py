@@ -22,7 +22,13 @@ Values are clipped to ``[0, 1]`` (float rounding can push ``Σ (t − c)²`` a h
 
 from __future__ import annotations
 
+import os
+import queue
+from collections import deque
 from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike, NDArray
@@ -34,6 +40,9 @@ from hexopt.terrain.heightmap import HeightMap
 
 #: Maps with at least this many cells show a progress bar by default.
 PROGRESS_CELLS = 4_000_000
+
+#: Default thread count is the number of CPUs, at most this.
+MAX_WORKERS = 8
 
 
 def check_bandwidth(h: float) -> float:
@@ -116,9 +125,10 @@ def feature_bands(
     bank: TemplateBank,
     h: float,
     spec: PatchSpec | None = None,
-    tile: int = 128,
+    tile: int = 64,
     dtype: DTypeLike = np.float32,
     progress: bool | None = None,
+    workers: int | None = None,
 ) -> Iterator[tuple[slice, NDArray]]:
     """Yield ``(rows, block)``: the features ``block [len(rows), nx, n]`` of map rows ``rows``.
 
@@ -134,15 +144,27 @@ def feature_bands(
         tile: Bands hold about ``tile × tile`` cells.
         dtype: ``float32`` (default; GEMM in single precision) or ``float64``.
         progress: Show a tqdm bar; default: for maps of at least 4 million cells.
+        workers: Threads computing bands (default: CPUs, at most 8); while they run, BLAS is
+            limited to one thread per worker, process-wide.
 
     Raises:
-        ConfigError: bad ``h``, ``tile``, ``dtype``, or the bank and patch sizes differ.
+        ConfigError: bad ``h``, ``tile``, ``dtype``, ``workers``, or the bank and patch sizes
+            differ.
         TerrainError: the map is smaller than a patch.
 
     """
     spec = spec or PatchSpec()
     h = _validate(heightmap, bank, h, spec, tile, np.dtype(dtype))
-    return _bands(heightmap, bank, h, spec, int(tile), np.dtype(dtype), progress, None)
+    n_workers = _workers(workers)
+    return _bands(heightmap, bank, h, spec, int(tile), np.dtype(dtype), progress, None, n_workers)
+
+
+def _workers(workers: int | None) -> int:
+    if workers is None:
+        return min(os.cpu_count() or 1, MAX_WORKERS)
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise ConfigError("workers", workers, "must be a positive integer (threads)")
+    return int(workers)
 
 
 def _validate(
@@ -158,6 +180,52 @@ def _validate(
     return h
 
 
+@dataclass(frozen=True)
+class _BandContext:
+    """Everything a worker needs to compute the features of one band of rows."""
+
+    heights: NDArray[np.float64]
+    padded: NDArray[np.float64]
+    weights: NDArray
+    spec: PatchSpec
+    dtype: np.dtype
+    rows_per_band: int
+
+
+def _compute_band(
+    ctx: _BandContext, r0: int, r1: int, columns: NDArray, target: NDArray | None
+) -> NDArray:
+    """Features of rows ``r0:r1`` into ``target[r0:r1]`` (or a new array); ``columns`` is work."""
+    heights, spec = ctx.heights, ctx.spec
+    nx = heights.shape[1]
+    k, size, n_patch = spec.half, spec.size, spec.size * spec.size
+    rows = r1 - r0
+    # Q holds one column per cell: size² patch heights (minus a band reference), 1, ‖c‖², c.
+    q = columns[:, : rows * nx]
+    q[n_patch] = 1.0
+    reference = float(heights[r0, nx // 2])
+    band = ctx.padded[r0 - k : r1 + k] - reference
+    _im2col(band.astype(ctx.dtype), size, rows, nx, q[:n_patch])
+    if spec.relative_to_centre:
+        centre = heights[r0:r1] - reference
+    else:
+        centre = np.full((rows, nx), -reference)
+    s1, s2 = _window_sums(band, size), _window_sums(band * band, size)
+    norms = s2 - 2.0 * centre * s1 + n_patch * centre * centre
+    q[n_patch + 1] = np.maximum(norms, 0.0).reshape(-1)
+    q[n_patch + 2] = centre.reshape(-1)
+    if target is None:
+        block = np.matmul(q.T, ctx.weights).reshape(rows, nx, -1)
+    else:
+        block = target[r0:r1]
+        np.matmul(q.T, ctx.weights, out=block.reshape(rows * nx, -1))
+    np.minimum(block, 0.0, out=block)
+    np.exp(block, out=block)
+    block[:, :k] = np.nan
+    block[:, nx - k :] = np.nan
+    return block
+
+
 def _bands(
     heightmap: HeightMap,
     bank: TemplateBank,
@@ -167,47 +235,78 @@ def _bands(
     dtype: np.dtype,
     progress: bool | None,
     target: NDArray | None,
+    workers: int,
 ) -> Iterator[tuple[slice, NDArray]]:
-    """Compute the bands (inputs already validated); GEMM writes into a C-contiguous target."""
+    """Compute the bands in order (inputs validated); GEMM writes into a C-contiguous target.
+
+    With ``workers`` > 1 the bands run on a thread pool (numpy and BLAS release the GIL) with
+    BLAS limited to one thread per worker, so im2col, ``exp`` and GEMM all use every core.
+    """
     from tqdm.auto import tqdm
 
     heights = heightmap.heights
     ny, nx = heights.shape
-    k, size, n_patch = spec.half, spec.size, spec.size * spec.size
-    padded = np.pad(heights, ((0, 0), (k, k)), mode="edge")
-    weights = _augmented_templates(bank, h, dtype)
-    rows_per_band = max(1, (int(tile) * int(tile)) // nx)
-    # Q holds one column per cell: size² patch heights (minus a band reference), 1, ‖c‖², c.
-    columns = np.empty((n_patch + 3, rows_per_band * nx), dtype=dtype)
-    columns[n_patch] = 1.0
-    starts = range(k, ny - k, rows_per_band)
+    k = spec.half
+    ctx = _BandContext(
+        heights=heights,
+        padded=np.pad(heights, ((0, 0), (k, k)), mode="edge"),
+        weights=_augmented_templates(bank, h, dtype),
+        spec=spec,
+        dtype=dtype,
+        rows_per_band=max(1, (tile * tile) // nx),
+    )
+    starts = list(range(k, ny - k, ctx.rows_per_band))
+    spans = [(r0, min(r0 + ctx.rows_per_band, ny - k)) for r0 in starts]
     show = ny * nx >= PROGRESS_CELLS if progress is None else progress
-    for r0 in tqdm(starts, desc="feature map", unit="band", disable=not show, leave=False):
-        r1 = min(r0 + rows_per_band, ny - k)
-        rows = r1 - r0
-        q = columns[:, : rows * nx]
-        reference = float(heights[r0, nx // 2])
-        band = padded[r0 - k : r1 + k] - reference
-        _im2col(band.astype(dtype), size, rows, nx, q[:n_patch])
-        centre = (
-            heights[r0:r1] - reference
-            if spec.relative_to_centre
-            else np.full((rows, nx), -reference)
-        )
-        s1, s2 = _window_sums(band, size), _window_sums(band * band, size)
-        norms = s2 - 2.0 * centre * s1 + n_patch * centre * centre
-        q[n_patch + 1] = np.maximum(norms, 0.0).reshape(-1)
-        q[n_patch + 2] = centre.reshape(-1)
-        if target is None:
-            block = np.matmul(q.T, weights).reshape(rows, nx, -1)
-        else:
-            block = target[r0:r1]
-            np.matmul(q.T, weights, out=block.reshape(rows * nx, -1))
-        np.minimum(block, 0.0, out=block)
-        np.exp(block, out=block)
-        block[:, :k] = np.nan
-        block[:, nx - k :] = np.nan
-        yield slice(r0, r1), block
+    bar = tqdm(total=len(spans), desc="feature map", unit="band", disable=not show, leave=False)
+    shape = (spec.size * spec.size + 3, ctx.rows_per_band * nx)
+    workers = max(1, min(workers, len(spans)))
+    with bar:
+        if workers == 1:
+            columns = np.empty(shape, dtype=dtype)
+            for r0, r1 in spans:
+                block = _compute_band(ctx, r0, r1, columns, target)
+                bar.update()
+                yield slice(r0, r1), block
+            return
+        buffers: queue.SimpleQueue[NDArray] = queue.SimpleQueue()
+        for _ in range(2 * workers):
+            buffers.put(np.empty(shape, dtype=dtype))
+
+        def job(r0: int, r1: int) -> NDArray:
+            columns = buffers.get()
+            try:
+                return _compute_band(ctx, r0, r1, columns, target)
+            finally:
+                buffers.put(columns)
+
+        with _single_threaded_blas(), ThreadPoolExecutor(workers) as pool:
+            pending: deque[tuple[slice, Future[NDArray]]] = deque()
+            for r0, r1 in spans:
+                pending.append((slice(r0, r1), pool.submit(job, r0, r1)))
+                if len(pending) >= 2 * workers:
+                    rows, future = pending.popleft()
+                    bar.update()
+                    yield rows, future.result()
+            while pending:
+                rows, future = pending.popleft()
+                bar.update()
+                yield rows, future.result()
+
+
+@contextmanager
+def _single_threaded_blas() -> Iterator[None]:
+    """Limit BLAS to one thread (process-wide) while the band workers run.
+
+    Needs threadpoolctl (a scikit-learn dependency); without it this does nothing.
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl ships with scikit-learn
+        yield
+        return
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
 
 
 def feature_map(
@@ -215,10 +314,11 @@ def feature_map(
     bank: TemplateBank,
     h: float,
     spec: PatchSpec | None = None,
-    tile: int = 128,
+    tile: int = 64,
     dtype: DTypeLike = np.float32,
     out: NDArray | None = None,
     progress: bool | None = None,
+    workers: int | None = None,
 ) -> NDArray:
     """Features ``[ny, nx, n_templates]`` of every cell; NaN within ``size // 2`` of the edge.
 
@@ -232,6 +332,7 @@ def feature_map(
         out: Optional ``[ny, nx, n]`` array of ``dtype`` to fill (e.g. a ``numpy.memmap`` for
             maps whose features do not fit in memory: 4000² cells × 115 × 4 B = 7.4 GB).
         progress: Show a tqdm bar; default: for maps of at least 4 million cells.
+        workers: Threads computing bands (default: CPUs, at most 8); see :func:`feature_bands`.
 
     Returns:
         ``out`` (or a new array) holding the features.
@@ -254,7 +355,9 @@ def feature_map(
     out[:k] = np.nan
     out[ny - k :] = np.nan
     direct = out if out.flags.c_contiguous else None
-    for rows, block in _bands(heightmap, bank, h, spec, int(tile), dtype, progress, direct):
+    n_workers = _workers(workers)
+    bands = _bands(heightmap, bank, h, spec, int(tile), dtype, progress, direct, n_workers)
+    for rows, block in bands:
         if direct is None:
             out[rows] = block
     return out

@@ -32,7 +32,10 @@ def diamond_square(
     size = 1 << int(np.ceil(np.log2(max(ny, nx, 2) - 1)))
     step = 1 << int(np.clip(np.rint(np.log2(max(coarse_cells, 1))), 0, np.log2(size)))
     n = size + 1
-    h = np.full((n, n), np.nan)
+    # One NaN border of step // 2 cells, allocated once: neighbours off the grid read NaN.
+    border = step // 2
+    padded = np.full((n + 2 * border, n + 2 * border), np.nan)
+    h = padded[border : border + n, border : border + n]
     h[::step, ::step] = rng.standard_normal(h[::step, ::step].shape)
     scale = roughness
     while step > 1:
@@ -43,21 +46,22 @@ def diamond_square(
             + h[0:-1:step, step::step]
             + h[step::step, step::step]
         )
-        centres = h[half::step, half::step]
-        h[half::step, half::step] = corners / 4.0 + scale * rng.standard_normal(centres.shape)
-        padded = np.pad(h, half, constant_values=np.nan)
+        corners /= 4.0
+        corners += scale * rng.standard_normal(corners.shape)
+        h[half::step, half::step] = corners
+        del corners
         for r0, c0 in ((half, 0), (0, half)):
-            rows, cols = np.arange(r0, n, step) + half, np.arange(c0, n, step) + half
-            neighbours = np.stack(
-                [
-                    padded[np.ix_(rows + dr, cols + dc)]
-                    for dr, dc in ((-half, 0), (half, 0), (0, -half), (0, half))
-                ]
-            )
-            count = np.sum(np.isfinite(neighbours), axis=0)
-            mean = np.nansum(neighbours, axis=0) / count
-            noise = scale * rng.standard_normal(mean.shape)
-            h[np.ix_(rows - half, cols - half)] = mean + noise
+            total = np.zeros(h[r0::step, c0::step].shape)
+            count = np.zeros(total.shape)
+            for dr, dc in ((-half, 0), (half, 0), (0, -half), (0, half)):
+                r, c = border + r0 + dr, border + c0 + dc
+                neighbour = padded[r : r + n - r0 : step, c : c + n - c0 : step]
+                known = np.isfinite(neighbour)
+                total += np.where(known, neighbour, 0.0)
+                count += known
+            total /= count
+            total += scale * rng.standard_normal(total.shape)
+            h[r0::step, c0::step] = total
         scale *= roughness
         step = half
     return h[:ny, :nx].copy()

@@ -231,8 +231,9 @@ def fractal(
     raw = raw - raw.mean()
     span = float(np.ptp(raw))
     heights = raw * (amplitude / span) if span > 0.0 else raw
-    X, Y = grid.mesh()
-    heights = flatten_start(X, Y, heights, flat_start, blend=0.1)
+    if flat_start > 0.0:
+        X, Y = grid.mesh()
+        heights = flatten_start(X, Y, heights, flat_start, blend=0.1)
     params = {"amplitude": amplitude, "roughness": roughness, "feature_size": feature}
     params |= {"seed": seed, "flat_start": flat_start}
     return _map(grid, heights, "fractal", params)
