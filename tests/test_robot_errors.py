@@ -19,11 +19,11 @@ def _link(name: str, mass: float = 0.2) -> str:
     return f'<link name="{name}">{_INERTIAL.format(m=mass, i=1e-3)}</link>\n'
 
 
-def _joint(name: str, parent: str, child: str, xyz: str, axis: str, kind: str) -> str:
+def _joint(name: str, parent: str, child: str, xyz: str, axis: str, kind: str, rpy: str) -> str:
     limit = '<limit lower="-1.5" upper="1.5" effort="10" velocity="5"/>' if kind != "fixed" else ""
     return (
         f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-        f'<origin xyz="{xyz}" rpy="0.1 -0.2 0.3"/><axis xyz="{axis}"/>{limit}</joint>\n'
+        f'<origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>{limit}</joint>\n'
     )
 
 
@@ -33,11 +33,13 @@ def leg_urdf(
     *,
     legs: tuple[str, ...] = ("a_foot", "b_foot"),
     foot_sphere: float | None = 0.02,
+    rpy: str = "0.1 -0.2 0.3",
 ) -> Path:
     """Write a URDF whose legs each have ``joints`` = [(type, axis)], ending at ``legs`` frames.
 
-    Offsets and mount rotations are generic (not axis-aligned), so the legs exercise the general
-    code paths; the last link of each leg carries a collision sphere of radius ``foot_sphere``.
+    Offsets and mount rotations (``rpy`` of every joint) are generic by default (not
+    axis-aligned), so the legs exercise the general code paths; the last link of each leg
+    carries a collision sphere of radius ``foot_sphere``.
     """
     text = '<?xml version="1.0"?>\n<robot name="synthetic">\n' + _link("base_link", 2.0)
     for k, foot in enumerate(legs):
@@ -46,14 +48,14 @@ def leg_urdf(
         for j, (kind, axis) in enumerate(joints):
             child = f"{foot}_l{j}"
             xyz = f"0.05 {side * 0.08} 0.0" if j == 0 else "0.03 0.01 -0.12"
-            text += _joint(f"{foot}_j{j}", parent, child, xyz, axis, kind) + _link(child)
+            text += _joint(f"{foot}_j{j}", parent, child, xyz, axis, kind, rpy) + _link(child)
             parent = child
         sphere = (
             f'<collision><geometry><sphere radius="{foot_sphere}"/></geometry></collision>'
             if foot_sphere
             else ""
         )
-        text += _joint(f"{foot}_fix", parent, foot, "0.0 0.0 -0.1", "1 0 0", "fixed")
+        text += _joint(f"{foot}_fix", parent, foot, "0.0 0.0 -0.1", "1 0 0", "fixed", rpy)
         text += f'<link name="{foot}">{_INERTIAL.format(m=0.01, i=1e-6)}{sphere}</link>\n'
     path.write_text(text + "</robot>\n")
     return path
@@ -141,3 +143,11 @@ def test_cli_reports_error_in_one_line(tmp_path, capsys):
     assert main(["robot", "info", str(path)]) != 0
     err = capsys.readouterr().err
     assert err.startswith("hexopt: error:") and "Traceback" not in err
+
+
+def test_planar_leg_is_not_solvable(tmp_path):
+    """Three parallel joint axes move the foot in a plane only: a RobotModelError says so."""
+    path = leg_urdf(tmp_path / "r.urdf", [("revolute", "0 1 0")] * 3, rpy="0 0 0")
+    with pytest.raises(RobotModelError, match="only 2 direction") as info:
+        load_robot(path)
+    assert "not solvable" in str(info.value)

@@ -150,3 +150,37 @@ def check_legs(model_name: str, legs: list[Leg]) -> None:
                     hint="hexopt needs legs that are independent chains from the base",
                 )
             seen[joint_id] = leg.name
+
+
+def check_leg_rank(model: pin.Model, leg: Leg, lower: np.ndarray, upper: np.ndarray) -> None:
+    """Check that a leg moves its foot in all three directions somewhere in its joint range.
+
+    The foot Jacobian's rank is evaluated at a few configurations inside the limits; a leg whose
+    rank stays below 3 (e.g. all joint axes parallel: a planar leg) cannot reach general 3-D
+    footholds.
+
+    Raises:
+        RobotModelError: the leg's foot Jacobian never reaches rank 3.
+
+    """
+    data = model.createData()
+    rng = np.random.default_rng(0)
+    lo = np.where(np.isfinite(lower), lower, -np.pi)
+    hi = np.where(np.isfinite(upper), upper, np.pi)
+    best = 0
+    for joints in rng.uniform(lo, hi, size=(5, leg.dof)):
+        q = pin.neutral(model)
+        q[leg.q_indices] = joints
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        jac = pin.getFrameJacobian(model, data, leg.foot_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        best = max(best, int(np.linalg.matrix_rank(jac[:3, leg.v_indices], tol=1e-9)))
+        if best == 3:
+            return
+    raise RobotModelError(
+        model.name,
+        f"leg {leg.name!r} can move its foot in only {best} direction(s) "
+        f"({', '.join(leg.joint_names)}); its inverse kinematics for a 3-D foot position is "
+        "not solvable",
+        hint="a leg needs joints whose axes span 3-D foot motion (e.g. yaw + two pitch joints)",
+    )

@@ -9,7 +9,7 @@ import pinocchio as pin
 
 from hexopt.errors import RobotModelError
 from hexopt.robot.description import LegSpec, RobotDescription, find_description
-from hexopt.robot.legs import Leg, check_legs, discover_feet, leg_chain
+from hexopt.robot.legs import Leg, check_leg_rank, check_legs, discover_feet, leg_chain
 from hexopt.robot.robot import Robot
 from hexopt.robot.urdf import add_contact_frame, build_model, foot_sphere, parse_urdf_xml
 
@@ -88,6 +88,13 @@ def robot_from_description(description: RobotDescription) -> Robot:
     specs = _leg_specs(description, model)
     legs = [leg_chain(model, spec.name, spec.foot) for spec in specs]
     check_legs(description.name, legs)
+    for leg in legs:
+        check_leg_rank(
+            model,
+            leg,
+            model.lowerPositionLimit[leg.q_indices],
+            model.upperPositionLimit[leg.q_indices],
+        )
     _apply_limit_overrides(description, model)
     nominal = _nominal_angles(description, model, specs, legs)
     radius = _foot_radius(description, root, legs, model)
