@@ -10,56 +10,11 @@
 from __future__ import annotations
 
 import argparse
-import ast
 from pathlib import Path
-from typing import Any
 
-from hexopt.errors import ConfigError
+from hexopt.terrain.arguments import add_terrain_arguments, parse_params, terrain_from_args
 
-
-def _parse_value(text: str) -> Any:
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
-
-
-def parse_params(items: list[str] | None) -> dict[str, Any]:
-    """``["riser=0.05", "n_steps=3"]`` → ``{"riser": 0.05, "n_steps": 3}`` (Python literals).
-
-    Raises:
-        ConfigError: an item is not ``key=value``.
-
-    """
-    params: dict[str, Any] = {}
-    for item in items or []:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise ConfigError("-p", item, "must be key=value", hint="e.g. -p riser=0.05")
-        params[key.strip()] = _parse_value(value.strip())
-    return params
-
-
-def _add_source(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("terrain", metavar="FILE|NAME", help="terrain name or .npz/.npy/image")
-    parser.add_argument(
-        "-p",
-        "--param",
-        action="append",
-        metavar="KEY=VALUE",
-        help="generator parameter (SI units), repeatable, e.g. -p riser=0.05 -p seed=3",
-    )
-    parser.add_argument("--resolution", type=float, metavar="M", help="[m/cell] of .npy/image")
-    parser.add_argument(
-        "--height-range",
-        type=float,
-        nargs=2,
-        metavar=("LOW", "HIGH"),
-        help="heights [m] of black and white pixels of an image",
-    )
-    parser.add_argument(
-        "--origin", type=float, nargs=2, metavar=("X", "Y"), help="world (x, y) [m] of cell (0, 0)"
-    )
+__all__ = ["parse_params", "register"]  # parse_params: re-exported for other commands
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -71,12 +26,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     listing.set_defaults(func=run_list)
 
     show = sub.add_parser("show", help="draw a terrain: top view + 3-D view")
-    _add_source(show)
+    add_terrain_arguments(show)
     show.add_argument("--out", type=Path, required=True, metavar="PNG", help="image to write")
     show.set_defaults(func=run_show)
 
     make = sub.add_parser("make", help="generate or convert a terrain and save it as .npz")
-    _add_source(make)
+    add_terrain_arguments(make)
     make.add_argument("--out", type=Path, required=True, metavar="NPZ", help=".npz to write")
     make.set_defaults(func=run_make)
 
@@ -86,23 +41,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     templates.add_argument("--out", type=Path, required=True, metavar="PNG", help="image")
     templates.set_defaults(func=run_templates)
     parser.set_defaults(func=lambda args: parser.print_help() or 2)
-
-
-def _open(args: argparse.Namespace):  # noqa: ANN202 - returns a HeightMap
-    from hexopt.terrain import open_terrain, terrain_names
-
-    params = parse_params(args.param)
-    file_options = {
-        "resolution": args.resolution,
-        "height_range": args.height_range,
-        "origin": args.origin,
-    }
-    if args.terrain in terrain_names():
-        extra = {key: value for key, value in file_options.items() if value is not None}
-        return open_terrain(args.terrain, **(extra | params))
-    if params:
-        raise ConfigError("-p", args.param, "generator parameters need a terrain name, not a file")
-    return open_terrain(args.terrain, **file_options)
 
 
 def run_list(args: argparse.Namespace) -> int:
@@ -119,7 +57,7 @@ def run_show(args: argparse.Namespace) -> int:
     """Draw the terrain to ``--out``."""
     from hexopt.terrain.plot import plot_terrain
 
-    heightmap = _open(args)
+    heightmap = terrain_from_args(args)
     path = plot_terrain(heightmap, args.out)
     print(f"wrote {path} ({heightmap.ny} × {heightmap.nx} cells, {heightmap.resolution} m/cell)")
     return 0
@@ -129,7 +67,7 @@ def run_make(args: argparse.Namespace) -> int:
     """Save the terrain to ``--out`` (.npz)."""
     from hexopt.terrain import save_terrain
 
-    heightmap = _open(args)
+    heightmap = terrain_from_args(args)
     path = save_terrain(heightmap, args.out)
     print(f"wrote {path}: {heightmap.name}")
     return 0

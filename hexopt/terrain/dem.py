@@ -25,7 +25,6 @@ from functools import cache
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import map_coordinates
 
 from hexopt.errors import TerrainError
 from hexopt.terrain.grid import (
@@ -80,6 +79,8 @@ def rescale_dem(
         ``[cells, cells]`` heights [m].
 
     """
+    from scipy.ndimage import map_coordinates
+
     rows, cols = elevation.shape
     side = min(rows, cols)
     r0, c0 = (rows - side) // 2, (cols - side) // 2

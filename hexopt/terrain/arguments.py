@@ -1,0 +1,91 @@
+"""Command-line options that name a terrain, shared by every command taking ``FILE|NAME``.
+
+``add_terrain_arguments(parser)`` adds the positional ``terrain`` (a name of
+:func:`~hexopt.terrain.terrain_names` or a ``.npz``/``.npy``/image file), repeatable
+``-p KEY=VALUE`` generator parameters, ``--resolution``, ``--height-range`` and ``--origin``;
+``terrain_from_args(args)`` opens the terrain they describe.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+from typing import Any
+
+from hexopt.errors import ConfigError
+from hexopt.terrain.files import open_terrain
+from hexopt.terrain.heightmap import HeightMap
+from hexopt.terrain.registry import terrain_names
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def parse_params(items: list[str] | None) -> dict[str, Any]:
+    """Parse ``["riser=0.05", "n_steps=3"]`` into ``{"riser": 0.05, "n_steps": 3}``.
+
+    Values are Python literals (numbers, lists, booleans); anything else stays a string.
+
+    Raises:
+        ConfigError: an item is not ``key=value``.
+
+    """
+    params: dict[str, Any] = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError("-p", item, "must be key=value", hint="e.g. -p riser=0.05")
+        params[key.strip()] = _parse_value(value.strip())
+    return params
+
+
+def add_terrain_arguments(parser: argparse.ArgumentParser, metavar: str = "FILE|NAME") -> None:
+    """Add the terrain options (see the module doc) to ``parser``."""
+    parser.add_argument("terrain", metavar=metavar, help="terrain name or .npz/.npy/image file")
+    parser.add_argument(
+        "-p",
+        "--param",
+        action="append",
+        metavar="KEY=VALUE",
+        help="generator parameter (SI units), repeatable, e.g. -p riser=0.05 -p seed=3",
+    )
+    parser.add_argument("--resolution", type=float, metavar="M", help="[m/cell] of .npy/image")
+    parser.add_argument(
+        "--height-range",
+        type=float,
+        nargs=2,
+        metavar=("LOW", "HIGH"),
+        help="heights [m] of black and white pixels of an image",
+    )
+    parser.add_argument(
+        "--origin", type=float, nargs=2, metavar=("X", "Y"), help="world (x, y) [m] of cell (0, 0)"
+    )
+
+
+def terrain_from_args(args: argparse.Namespace) -> HeightMap:
+    """Open the terrain that :func:`add_terrain_arguments`' options describe.
+
+    For a generator name, ``--resolution``/``--origin`` are generator parameters too.
+
+    Raises:
+        UnknownTerrainError: neither a terrain name nor an existing file.
+        ConfigError: generator parameters given for a file, or an invalid parameter.
+        InputFileError: the file cannot be loaded.
+
+    """
+    params = parse_params(getattr(args, "param", None))
+    file_options = {
+        "resolution": getattr(args, "resolution", None),
+        "height_range": getattr(args, "height_range", None),
+        "origin": getattr(args, "origin", None),
+    }
+    if args.terrain in terrain_names():
+        extra = {key: value for key, value in file_options.items() if value is not None}
+        return open_terrain(args.terrain, **(extra | params))
+    if params:
+        raise ConfigError("-p", args.param, "generator parameters need a terrain name, not a file")
+    return open_terrain(args.terrain, **file_options)
