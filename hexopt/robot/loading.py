@@ -9,6 +9,7 @@ import pinocchio as pin
 
 from hexopt.errors import RobotModelError
 from hexopt.robot.description import LegSpec, RobotDescription, find_description
+from hexopt.robot.joints import joint_kind
 from hexopt.robot.legs import Leg, check_leg_rank, check_legs, discover_feet, leg_chain
 from hexopt.robot.robot import Robot
 from hexopt.robot.urdf import add_contact_frame, build_model, foot_sphere, parse_urdf_xml
@@ -85,6 +86,13 @@ def robot_from_description(description: RobotDescription) -> Robot:
     root = parse_urdf_xml(description.urdf)
     model = build_model(description.urdf)
     model.name = description.name
+    for joint_id in range(2, model.njoints):  # q[7:] is one value per actuated joint
+        if joint_kind(model, joint_id).kind == "free_flyer" or model.nqs[joint_id] != 1:
+            raise RobotModelError(
+                description.name,
+                f"joint {model.names[joint_id]!r} is not a 1-DoF joint",
+                hint="hexopt supports revolute and prismatic joints below the base",
+            )
     specs = _leg_specs(description, model)
     legs = [leg_chain(model, spec.name, spec.foot) for spec in specs]
     check_legs(description.name, legs)
