@@ -56,7 +56,7 @@ class Robot:
             lo, hi, nominal = self._leg_slice(leg)
             self._analytic[leg.name] = AnalyticLegIK.from_model(model, leg, lo, hi, nominal)
             self._numeric[leg.name] = NumericalLegIK(model, leg, lo, hi, nominal)
-        feet = self._feet_in_base(self.neutral_with(self.nominal_joint_angles))
+        feet = self.foot_positions(self.neutral_with(self.nominal_joint_angles))  # base frame
         self.nominal_body_height: float = float(-np.mean(feet[:, 2]))
         if self.nominal_body_height <= 0:
             raise RobotModelError(
@@ -188,9 +188,6 @@ class Robot:
         """Foot contact points in the world frame [n_legs, 3] [m] (Pinocchio)."""
         pin.framesForwardKinematics(self.model, self._data, self._check_q(q))
         return np.array([self._data.oMf[f].translation for f in self.foot_frame_ids])
-
-    def _feet_in_base(self, q: np.ndarray) -> np.ndarray:
-        return self.foot_positions(q)
 
     def com(self, q: np.ndarray) -> np.ndarray:
         """Centre of mass in the world frame [3] [m] (Pinocchio)."""
