@@ -23,6 +23,9 @@ IK_METHODS = ("auto", "analytic", "numerical")
 class Robot:
     """A legged robot with a floating base.
 
+    :meth:`foot_positions`, :meth:`com` and the numerical IK share one internal
+    ``pinocchio.Data``: use one Robot per thread (or :meth:`data` with Pinocchio directly).
+
     Args:
         description: Where the model came from (URDF, friction, foot radius).
         model: Pinocchio model with a free-flyer root; foot frames already added.
