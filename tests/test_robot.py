@@ -172,3 +172,16 @@ def test_hexapod_static_torques_within_limits(hexapod, stance):
     assert result.base_residual < 1e-9
     assert result.forces.sum() == pytest.approx(hexapod.mass * 9.81, rel=1e-9)
     assert result.feasible and result.torque_ratio.max() < 0.8
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_standing_height_range_is_tight(robots, name):
+    """standing_configuration succeeds at both ends of standing_height_range and fails 2 mm
+    above it."""
+    robot = robots[name]
+    low, high = robot.standing_height_range()
+    assert low < robot.nominal_body_height < high
+    robot.standing_configuration(low)
+    robot.standing_configuration(high)
+    with pytest.raises(ConfigError):
+        robot.standing_configuration(high + 2e-3)

@@ -67,6 +67,7 @@ def robot_info(robot) -> dict:  # noqa: ANN001 - Robot
         "mu": robot.mu,
         "foot_radius_m": robot.foot_radius,
         "nominal_body_height_m": robot.nominal_body_height,
+        "standing_height_range_m": list(robot.standing_height_range()),
         "legs": [
             {
                 "name": leg,
@@ -106,7 +107,10 @@ def format_info(info: dict) -> str:
         f"  DoF: nq={info['nq']} nv={info['nv']} actuated={info['nj']}"
         f"   mass {info['mass_kg']:.3f} kg   mu {info['mu']:g}"
         f"   foot radius {info['foot_radius_m']:.4f} m",
-        f"  nominal body height {info['nominal_body_height_m']:.4f} m",
+        f"  nominal body height {info['nominal_body_height_m']:.4f} m; feet reach their nominal"
+        " spots on flat ground for body heights {:.3f}..{:.3f} m (joint limits only)".format(
+            *info["standing_height_range_m"]
+        ),
         "  legs:",
     ]
     for leg in info["legs"]:

@@ -269,6 +269,28 @@ class Robot:
         q[2] = height
         return q
 
+    def standing_height_range(self, step: float = 1e-3) -> tuple[float, float]:
+        """Body heights [m] between which :meth:`standing_configuration` succeeds.
+
+        The contiguous interval around :attr:`nominal_body_height` on a grid of ``step`` [m]
+        (from 0 to twice the nominal height) where every leg reaches its foot spot within
+        its joint limits.
+        """
+        heights = np.arange(step, 2 * self.nominal_body_height, step)
+        ok = np.ones(len(heights), dtype=bool)
+        for leg, nominal in zip(self.legs, self._nominal_feet):
+            targets = np.column_stack(
+                [np.full_like(heights, nominal[0]), np.full_like(heights, nominal[1]), -heights]
+            )
+            ok &= self.leg_ik_batch(leg.name, targets)[1]
+        start = int(np.argmin(np.abs(heights - self.nominal_body_height)))
+        lo = hi = start
+        while lo > 0 and ok[lo - 1]:
+            lo -= 1
+        while hi < len(heights) - 1 and ok[hi + 1]:
+            hi += 1
+        return float(heights[lo]), float(heights[hi])
+
     def __repr__(self) -> str:
         return (
             f"Robot({self.name!r}, nq={self.nq}, legs={len(self._legs)}, mass={self.mass:.3f} kg)"
