@@ -37,6 +37,7 @@ def plot_terrain(heightmap: HeightMap, path: str | Path, title: str | None = Non
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     heights = heightmap.heights
     x0, x1, y0, y1 = heightmap.extent
@@ -74,8 +75,9 @@ def plot_terrain(heightmap: HeightMap, path: str | Path, title: str | None = Non
     surface.plot_surface(X, Y, Z, cmap=CMAP, vmin=low, vmax=high, linewidth=0, antialiased=False)
     span = max(x1 - x0, y1 - y0)
     exaggeration = max(1.0, 0.12 * span / (high - low))
-    surface.set_box_aspect((x1 - x0, y1 - y0, (high - low) * exaggeration))
+    surface.set_box_aspect((x1 - x0, y1 - y0, (high - low) * exaggeration), zoom=1.2)
     surface.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
+    surface.zaxis.set_major_locator(MaxNLocator(3))
     surface.set_title(f"3-D view (z × {exaggeration:.0f})", fontsize=10)
     surface.view_init(elev=35, azim=-115)
     summary = (
