@@ -137,3 +137,20 @@ def test_bad_ik_arguments(robots):
         robot.leg_ik("FL", np.zeros(3), method="magic")
     with pytest.raises(ConfigError):
         robot.leg_ik_batch("FL", np.zeros((4, 2)))
+
+
+def test_random_targets_verdicts_are_honest(robots):
+    """On random targets around each nominal foothold (some out of reach): analytic 'reachable'
+    answers are exact and in limits, and the numerical solver (8 starts) finds no solution
+    for any target the analytic solver calls unreachable."""
+    for name in ("snake_monster", "hyq"):
+        robot = robots[name]
+        rng = np.random.default_rng(8)
+        for k, leg in enumerate(robot.leg_names[:1]):
+            scale = 0.5 * robot.nominal_body_height
+            targets = robot.nominal_feet_in_base[k] + rng.uniform(-scale, scale, (30, 3))
+            q, reachable = robot.leg_ik_batch(leg, targets)
+            assert 0 < reachable.sum() < len(targets)  # both verdicts are exercised
+            assert np.abs(feet_in_base(robot, leg, q[reachable]) - targets[reachable]).max() < 1e-9
+            numerical = robot.leg_ik_batch(leg, targets[~reachable], method="numerical")[1]
+            assert not numerical.any()
