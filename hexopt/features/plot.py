@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -57,7 +58,7 @@ def plot_templates(bank: TemplateBank, path: str | Path, columns: int = 16) -> P
     fig, axes = plt.subplots(
         n_rows, columns, figsize=(1.05 * columns + 1.2, 1.15 * n_rows + 1.0), squeeze=False
     )
-    image = None
+    image: Any = None
     for row, members in enumerate(layout):
         for col in range(columns):
             axis = axes[row, col]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,7 +52,8 @@ def _raw_elevation(name: str) -> NDArray[np.float64]:
 
     filename, key = SOURCES[name]
     try:
-        with cbook.get_sample_data(filename) as data:
+        data: Any
+        with cbook.get_sample_data(filename) as data:  # type: ignore[union-attr]
             elevation = np.asarray(data[key], dtype=np.float64)
             if name == "jacksboro":
                 north_to_south = float(data["ymin"]) > float(data["ymax"])
@@ -114,7 +116,8 @@ def _dem(
             np.median(heights[flatten_start_area(X, Y, np.ones_like(X), flat_start) == 0])
         )
         heights = flatten_start_area(X, Y, heights, flat_start, level=level, blend=0.1)
-    params = {"resolution": resolution, "cells": cells, "max_height": max_height}
+    params: dict[str, object] = {"resolution": resolution, "cells": cells}
+    params |= {"max_height": max_height}
     params |= {"origin": origin_xy, "flat_start": flat_start}
     return HeightMap(heights, resolution, origin_xy, describe(name, params))
 

@@ -105,7 +105,7 @@ def _load_npz(file: Path, resolution: float | None, origin: Sequence[float] | No
             )
         heights = data["heights"]
         file_resolution = float(data["resolution"])
-        file_origin = tuple(np.asarray(data["origin"], float)) if "origin" in data else None
+        file_origin = _pair(data["origin"]) if "origin" in data else None
         name = str(data["name"]) if "name" in data else ""
     if resolution is not None and not np.isclose(float(resolution), file_resolution):
         raise InputFileError(
@@ -120,6 +120,11 @@ def _load_npz(file: Path, resolution: float | None, origin: Sequence[float] | No
             file, f"has origin {file_origin}, not {tuple(origin)}", hint="drop the origin option"
         )
     return HeightMap(heights, file_resolution, file_origin, name or f"file({file.name})")
+
+
+def _pair(values: object) -> tuple[float, float]:
+    x, y = np.asarray(values, dtype=float).reshape(2)
+    return float(x), float(y)
 
 
 def _required_resolution(file: Path, resolution: float | None) -> float:
@@ -139,9 +144,8 @@ def _placed(
     array = np.asarray(heights)
     if array.ndim != 2 or not np.issubdtype(array.dtype, np.number):
         raise TerrainError(f"heights must be a 2-D numeric array, got {array.dtype} {array.shape}")
-    if origin is None:
-        origin = (-0.5, -(array.shape[0] - 1) * resolution / 2.0)
-    return HeightMap(array, resolution, tuple(origin), f"file({file.name})")
+    placed = (-0.5, -(array.shape[0] - 1) * resolution / 2.0) if origin is None else _pair(origin)
+    return HeightMap(array, resolution, placed, f"file({file.name})")
 
 
 def _image_heights(file: Path, height_range: Sequence[float] | None) -> NDArray[np.float64]:
@@ -159,6 +163,7 @@ def _image_heights(file: Path, height_range: Sequence[float] | None) -> NDArray[
     with Image.open(file) as image:
         mode = image.mode
         pixels = np.asarray(image)
+    scale: float | None
     full_scale = {"1": 1.0, "L": 255.0, "LA": 255.0, "P": None, "RGB": 255.0, "RGBA": 255.0}
     if mode.startswith("I;16") or mode == "I":
         scale = 65535.0

@@ -31,10 +31,12 @@ from hexopt.terrain.grid import (
 from hexopt.terrain.heightmap import HeightMap
 
 Origin = Sequence[float] | None
+Params = dict[str, object]
 
 
-def _map(grid: Grid, heights: np.ndarray, generator: str, params: dict[str, object]) -> HeightMap:
-    common = {"length": (grid.nx - 1) * grid.resolution, "width": (grid.ny - 1) * grid.resolution}
+def _map(grid: Grid, heights: np.ndarray, generator: str, params: Params) -> HeightMap:
+    common: Params = {"length": (grid.nx - 1) * grid.resolution}
+    common |= {"width": (grid.ny - 1) * grid.resolution}
     common |= {"resolution": grid.resolution, "origin": grid.origin}
     return HeightMap(heights, grid.resolution, grid.origin, describe(generator, params | common))
 
@@ -80,7 +82,7 @@ def stairs(
     start_x, n_steps = check_finite("start_x", start_x), check_count("n_steps", n_steps, 1)
     X, _ = grid.mesh()
     k = np.clip(np.floor((X - start_x) / tread) + 1.0, 0.0, n_steps)
-    params = {"riser": riser, "tread": tread, "start_x": start_x, "n_steps": n_steps}
+    params: Params = {"riser": riser, "tread": tread, "start_x": start_x, "n_steps": n_steps}
     return _map(grid, riser * k, "stairs", params)
 
 
@@ -94,7 +96,7 @@ def gap(
     depth = check_positive("depth", depth)
     X, _ = grid.mesh()
     heights = np.where((X >= start_x) & (X < start_x + gap_width), -depth, 0.0)
-    params = {"start_x": start_x, "gap_width": gap_width, "depth": depth}
+    params: Params = {"start_x": start_x, "gap_width": gap_width, "depth": depth}
     return _map(grid, heights, "gap", params)
 
 
@@ -119,7 +121,7 @@ def steps(
     heights = levels[by - by0, bx - bx0]
     centre_x, centre_y = bx * block, by * block
     heights[(np.abs(centre_x) <= flat_start) & (np.abs(centre_y) <= flat_start)] = 0.0
-    params = {"height": height, "block_size": block, "seed": seed, "flat_start": flat_start}
+    params: Params = {"height": height, "block_size": block, "seed": seed, "flat_start": flat_start}
     return _map(grid, heights, "steps", params)
 
 
@@ -153,7 +155,7 @@ def stepping_stones(
             on = (np.abs(X - cx) <= size / 2.0) & (np.abs(Y - cy) <= size / 2.0)
             heights[on] = top
     heights = flatten_start(X, Y, heights, flat_start)
-    params = {"stone_size": size, "spacing": spacing, "depth": depth, "jitter": jitter}
+    params: Params = {"stone_size": size, "spacing": spacing, "depth": depth, "jitter": jitter}
     params |= {"height_variation": variation, "seed": seed, "flat_start": flat_start}
     return _map(grid, heights, "stepping_stones", params)
 
@@ -199,7 +201,7 @@ def rubble(
             "n_rocks", n_rocks, f"only {placed} rocks fit outside the flat start area",
             hint="use a larger map or a smaller flat_start",
         )  # fmt: skip
-    params = {"n_rocks": n_rocks, "rock_height": rock_height, "rock_size": rock_size}
+    params: Params = {"n_rocks": n_rocks, "rock_height": rock_height, "rock_size": rock_size}
     params |= {"seed": seed, "flat_start": flat_start}
     return _map(grid, heights, "rubble", params)
 
@@ -234,6 +236,6 @@ def fractal(
     if flat_start > 0.0:
         X, Y = grid.mesh()
         heights = flatten_start(X, Y, heights, flat_start, blend=0.1)
-    params = {"amplitude": amplitude, "roughness": roughness, "feature_size": feature}
+    params: Params = {"amplitude": amplitude, "roughness": roughness, "feature_size": feature}
     params |= {"seed": seed, "flat_start": flat_start}
     return _map(grid, heights, "fractal", params)

@@ -9,7 +9,7 @@ points; by default its origin is ``(-0.5, -width / 2)``, so it covers
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,12 +75,12 @@ class Grid:
     @property
     def x(self) -> NDArray[np.float64]:
         """World x [m] of each column, ``[nx]``."""
-        return self.origin[0] + self.resolution * np.arange(self.nx)
+        return self.origin[0] + self.resolution * np.arange(self.nx, dtype=np.float64)
 
     @property
     def y(self) -> NDArray[np.float64]:
         """World y [m] of each row, ``[ny]``."""
-        return self.origin[1] + self.resolution * np.arange(self.ny)
+        return self.origin[1] + self.resolution * np.arange(self.ny, dtype=np.float64)
 
     def mesh(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(X, Y)`` [m], each ``[ny, nx]``."""
@@ -162,7 +162,7 @@ def flatten_start(
     return level + weight * (heights - level)
 
 
-def describe(generator: str, params: dict[str, object]) -> str:
+def describe(generator: str, params: Mapping[str, object]) -> str:
     """``generator(key=value, ...)``: the name a generated map records."""
     text = ", ".join(f"{key}={_short(value)}" for key, value in params.items())
     return f"{generator}({text})"

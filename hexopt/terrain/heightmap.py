@@ -83,12 +83,12 @@ class HeightMap:
     @property
     def x_coords(self) -> NDArray[np.float64]:
         """World x [m] of each grid column."""
-        return self.origin[0] + self.resolution * np.arange(self.nx)
+        return self.origin[0] + self.resolution * np.arange(self.nx, dtype=np.float64)
 
     @property
     def y_coords(self) -> NDArray[np.float64]:
         """World y [m] of each grid row."""
-        return self.origin[1] + self.resolution * np.arange(self.ny)
+        return self.origin[1] + self.resolution * np.arange(self.ny, dtype=np.float64)
 
     @property
     def extent(self) -> tuple[float, float, float, float]:
@@ -197,4 +197,5 @@ class HeightMap:
 
     def with_heights(self, heights: ArrayLike, name: str | None = None) -> HeightMap:
         """Return a map on the same grid with other heights."""
-        return HeightMap(heights, self.resolution, self.origin, self.name if name is None else name)
+        array = np.asarray(heights, dtype=np.float64)
+        return HeightMap(array, self.resolution, self.origin, self.name if name is None else name)
