@@ -185,3 +185,12 @@ def test_standing_height_range_is_tight(robots, name):
     robot.standing_configuration(high)
     with pytest.raises(ConfigError):
         robot.standing_configuration(high + 2e-3)
+
+
+def test_load_by_description_path_and_folder():
+    """A robot loads the same from its name, its robot.toml path and its folder."""
+    by_name = load_robot("solo12")
+    for spec in (robots_dir() / "solo12" / "robot.toml", robots_dir() / "solo12"):
+        robot = load_robot(spec)
+        assert robot.name == by_name.name and robot.foot_frames == by_name.foot_frames
+        assert np.allclose(robot.tau_max, by_name.tau_max)

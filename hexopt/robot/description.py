@@ -215,7 +215,7 @@ def load_description(path: str | Path) -> RobotDescription:
 
 
 def find_description(name_or_path: str | Path) -> RobotDescription:
-    """Find the description of a shipped robot name, a ``robot.toml`` or a bare ``.urdf`` path.
+    """Find the description of a shipped robot name, a ``robot.toml`` (or its folder) or a URDF.
 
     A URDF with a ``robot.toml`` next to it that names it uses that description.
 
@@ -229,6 +229,8 @@ def find_description(name_or_path: str | Path) -> RobotDescription:
     if text in shipped:
         return load_description(shipped[text])
     path = Path(text).expanduser()
+    if path.is_dir() and (path / "robot.toml").is_file():
+        return load_description(path / "robot.toml")
     if path.suffix.lower() == ".toml":
         return load_description(path)
     if path.suffix.lower() != ".urdf":
