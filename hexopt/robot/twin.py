@@ -9,7 +9,9 @@ frame at the foot-frame origins. Inverse dynamics is the recursive Newton–Eule
 
 .. math:: \tau = \mathrm{RNEA}(q, v, a) - \sum_i J_i(q)^\top F_i
 
-whose first six rows are the (unactuated) base rows.
+whose first six rows are the (unactuated) base rows. As in Pinocchio, the base rotation is
+read from the quaternion assuming it is unit: an NLP that has ``q`` as decision variables should
+keep it unit (a norm constraint, or states updated through :attr:`SymbolicTwin.integrate`).
 """
 
 from __future__ import annotations
