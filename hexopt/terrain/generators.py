@@ -184,7 +184,8 @@ def rubble(
     rng = np.random.default_rng(seed)
     x0, x1, y0, y1 = X.min(), X.max(), Y.min(), Y.max()
     placed, tries = 0, 0
-    while placed < n_rocks and tries < 100 * max(n_rocks, 1):
+    room = max(abs(x0), abs(x1), abs(y0), abs(y1)) - rock_size / 4.0 > flat_start
+    while room and placed < n_rocks and tries < 100 * max(n_rocks, 1):
         tries += 1
         cx, cy = rng.uniform(x0, x1), rng.uniform(y0, y1)
         a, b = rock_size / 2.0 * rng.uniform(0.5, 1.0, 2)
