@@ -102,7 +102,10 @@ def sample_cells(
     patch_size: int = 11,
     exclude: set[tuple[int, int]] | None = None,
 ) -> NDArray[np.int64]:
-    """``n`` distinct cells ``[n, 2]`` ``(iy, ix)`` with whole patches, drawn uniformly.
+    """Draw ``n`` distinct cells ``[n, 2]`` ``(iy, ix)`` with whole patches, uniformly.
+
+    The draw is the first ``n`` of a seeded permutation, so a larger ``n`` with the same seed
+    extends a smaller one.
 
     Raises:
         ConfigError: fewer than ``n`` eligible cells.
@@ -116,7 +119,8 @@ def sample_cells(
         candidates = candidates[np.asarray(keep, dtype=bool)]
     if n > len(candidates):
         raise ConfigError("n", n, f"only {len(candidates)} cells of {heightmap.name!r} are left")
-    return candidates[rng.choice(len(candidates), size=n, replace=False)]
+    # A permutation prefix: the same seed gives the same first cells whatever n (resumable).
+    return candidates[rng.permutation(len(candidates))[:n]]
 
 
 def terrain_patches(
