@@ -6,6 +6,7 @@ model file or a :class:`FootholdModel`; ``load_model`` / ``save_model`` handle m
 """
 
 from hexopt.learning.costmap import CostMap, compute_costmap
+from hexopt.learning.forest import ForestConfig, train_forest
 from hexopt.learning.model import (
     FeatureSpec,
     FootholdModel,
@@ -20,6 +21,7 @@ from hexopt.learning.oracle import OracleConfig, evaluate_patches, oracle_cost, 
 __all__ = [
     "CostMap",
     "FeatureSpec",
+    "ForestConfig",
     "FootholdModel",
     "ForestModel",
     "L1LogisticModel",
@@ -33,4 +35,5 @@ __all__ = [
     "oracle_labels",
     "oracle_model",
     "save_model",
+    "train_forest",
 ]
