@@ -3,13 +3,15 @@
 On an ``N × N`` fractal map (default 1000 × 1000, 0.01 m/cell) with the 115-template bank and
 h = 50, all timed in the same process, medians of ``--repeats`` runs:
 
-- ``feature_map`` (float32, the default; float64 too);
+- ``feature_map`` (float32, the default; float64 and one worker thread too);
 - (b) the bare matrix product of the same shapes, ``[cells, 121] @ [121, 115]`` in float32 —
   the floor for any method that compares every patch with every template;
 - (a) a per-patch Python loop (``extract_patch`` then ``exp(-h Σ (T − c)²)`` over the
   templates with numpy) on ``--sample`` random cells, scaled to all cells.
 
-Goals (issue 3): feature_map ≤ 1.5 × (b) and ≥ 100 × faster than (a). Then, in a fresh
+Goals (issue 3): feature_map ≤ 1.5 × (b) and ≥ 100 × faster than (a). feature_map and (b)
+are run in interleaved pairs and the median of the per-pair ratios is reported, in wall time
+and in CPU time (``process_time``, all threads), since the machine may be shared. Then, in a fresh
 subprocess so nothing else counts, the features of a ``--big × --big`` map (default 4000²)
 are reduced band by band (a linear score ``w·x``, as a cost map does) and the peak memory is
 measured with ``tracemalloc`` (numpy buffers) and ``ru_maxrss`` (whole process); the goal is
@@ -22,9 +24,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -81,6 +85,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-memory", action="store_true", help="skip the memory test")
 
 
+def timed(fn: Callable[[], object]) -> tuple[float, float]:
+    """Wall time and CPU time (all threads of this process) of one call ``fn()`` [s]."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - wall, time.process_time() - cpu
+
+
 def per_patch_loop(heightmap, bank, h: float, cells: np.ndarray) -> np.ndarray:  # noqa: ANN001
     """Baseline (a): one Python iteration per cell, numpy over the templates."""
     templates = bank.templates
@@ -107,8 +118,16 @@ def run(args: argparse.Namespace) -> dict:
     def gemm() -> None:
         np.matmul(lhs, rhs, out=product)
 
-    t_map = median_time(lambda: feature_map(hm, bank, h, out=features), args.repeats)
-    t_gemm = median_time(gemm, args.repeats)
+    def fmap() -> None:
+        feature_map(hm, bank, h, out=features)
+
+    # Interleaved, paired runs: the ratio of each pair is robust to the load of a shared machine.
+    fmap(), gemm()  # warm-up
+    pairs = [(timed(fmap), timed(gemm)) for _ in range(args.repeats)]
+    t_map = statistics.median(p[0][0] for p in pairs)
+    t_gemm = statistics.median(p[1][0] for p in pairs)
+    ratio = statistics.median(p[0][0] / p[1][0] for p in pairs)
+    cpu_ratio = statistics.median(p[0][1] / p[1][1] for p in pairs)
     t_map_serial = median_time(lambda: feature_map(hm, bank, h, out=features, workers=1), 1)
     t_map64 = median_time(lambda: feature_map(hm, bank, h, dtype=np.float64), 1)
 
@@ -116,9 +135,11 @@ def run(args: argparse.Namespace) -> dict:
     sample = np.column_stack(
         [rng.integers(k, hm.ny - k, args.sample), rng.integers(k, hm.nx - k, args.sample)]
     )
-    start = time.perf_counter()
-    looped = per_patch_loop(hm, bank, h, sample)
-    t_loop = (time.perf_counter() - start) / args.sample * (hm.ny - 2 * k) * (hm.nx - 2 * k)
+    looped = per_patch_loop(hm, bank, h, sample)  # warm-up, and the values to compare
+    t_sample, cpu_sample = timed(lambda: per_patch_loop(hm, bank, h, sample))
+    scale = (hm.ny - 2 * k) * (hm.nx - 2 * k) / args.sample
+    t_loop, cpu_loop = t_sample * scale, cpu_sample * scale
+    cpu_map = statistics.median(p[0][1] for p in pairs)
     agreement = float(np.abs(looped - features[sample[:, 0], sample[:, 1]]).max())
 
     result = {
@@ -129,9 +150,11 @@ def run(args: argparse.Namespace) -> dict:
         "bare_gemm_s": t_gemm,
         "per_patch_loop_scaled_s": t_loop,
         "per_patch_loop_sample": args.sample,
-        "ratio_to_gemm": t_map / t_gemm,
+        "ratio_to_gemm": ratio,
+        "cpu_ratio_to_gemm": cpu_ratio,
         "speedup_vs_loop": t_loop / t_map,
-        "goal_ratio_to_gemm_le_1.5": t_map / t_gemm <= 1.5,
+        "cpu_speedup_vs_loop": cpu_loop / cpu_map,
+        "goal_ratio_to_gemm_le_1.5": ratio <= 1.5,
         "goal_speedup_ge_100": t_loop / t_map >= 100.0,
         "max_abs_diff_vs_loop": agreement,
     }
