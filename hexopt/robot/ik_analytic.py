@@ -13,6 +13,8 @@ Everything is vectorised over targets with numpy.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -25,11 +27,25 @@ REACH_TOLERANCE = 1e-6  # [m] residual below which a solution counts as exact
 LIMIT_TOLERANCE = 1e-9  # [rad]
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product over the last axis (broadcasting), without ``np.cross``'s overhead."""
+    a = np.asarray(a)
+    b = np.asarray(b)
+    return np.stack(
+        [
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ],
+        axis=-1,
+    )
+
+
 def _rotate(axis: np.ndarray, angle: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """Rotate ``vectors`` [N, 3] about the unit ``axis`` by ``angle`` [N] (Rodrigues)."""
     c = np.cos(angle)[:, None]
     s = np.sin(angle)[:, None]
-    cross = np.cross(axis, vectors)
+    cross = _cross(axis, vectors)
     dot = vectors @ axis
     return vectors * c + cross * s + np.outer(dot, axis) * (1 - c)
 
@@ -79,7 +95,7 @@ class AnalyticLegIK:
             axes.append(placement.rotation @ kind.axis)
         foot = placement * model.frames[leg.foot_frame_id].placement
         a1, u, a3 = axes
-        if abs(a1 @ u) > AXIS_TOLERANCE or np.linalg.norm(np.cross(u, a3)) > AXIS_TOLERANCE:
+        if abs(a1 @ u) > AXIS_TOLERANCE or np.linalg.norm(_cross(u, a3)) > AXIS_TOLERANCE:
             return None
         return AnalyticLegIK(
             p1=origins[0],
@@ -103,33 +119,53 @@ class AnalyticLegIK:
         leg = (self.p2 - self.p1) + _rotate(self.u, q[:, 1], inner)
         return self.p1 + _rotate(self.a1, q[:, 0], leg)
 
+    @cached_property
+    def _constants(self) -> dict[str, Any]:
+        """Target-independent quantities: hip offset, in-plane basis and link vectors."""
+        u = self.u
+        l1 = self.p3 - self.p2
+        l1 = l1 - (l1 @ u) * u
+        l2 = self.pf - self.p3
+        l2 = l2 - (l2 @ u) * u
+        seed = l1 if np.linalg.norm(l1) > 1e-12 else np.cross(u, np.eye(3)[np.argmin(np.abs(u))])
+        e1 = seed / np.linalg.norm(seed)
+        e2 = np.cross(u, e1)
+        link1 = np.array([l1 @ e1, l1 @ e2])
+        link2 = np.array([l2 @ e1, l2 @ e2])
+        return {
+            "w": (self.pf - self.p1) @ u,
+            "a1xu": np.cross(self.a1, u),
+            "basis": np.column_stack([e1, e2]),
+            "link1": link1,
+            "link2": link2,
+            "a3": link1 @ link2,
+            "b3": link1[1] * link2[0] - link1[0] * link2[1],
+            "c3": link1 @ link1 + link2 @ link2,
+        }
+
     def _hip_branches(self, d: np.ndarray) -> np.ndarray:
-        w = (self.pf - self.p1) @ self.u
+        k = self._constants
         a = d @ self.u
-        b = d @ np.cross(self.a1, self.u)
+        b = d @ k["a1xu"]
         rho = np.maximum(np.hypot(a, b), 1e-300)
-        spread = np.arccos(np.clip(w / rho, -1.0, 1.0))
+        spread = np.arccos(np.clip(k["w"] / rho, -1.0, 1.0))
         phi = np.arctan2(b, a)
         return np.stack([phi + spread, phi - spread], axis=1)
 
     def _planar(self, d: np.ndarray, q1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Knee branches ``theta3`` [N, 2] and matching ``q2`` [N, 2] for hip angles ``q1``."""
-        u = self.u
-        r = _rotate(self.a1, -q1, d) - (self.p2 - self.p1)
-        r = r - np.outer(r @ u, u)
-        l1 = self.p3 - self.p2
-        l1 = l1 - (l1 @ u) * u
-        l2 = self.pf - self.p3
-        l2 = l2 - (l2 @ u) * u
-        a = l1 @ l2
-        b = l1 @ np.cross(u, l2)
-        c = 0.5 * (np.einsum("ij,ij->i", r, r) - l1 @ l1 - l2 @ l2)
-        spread = np.arccos(np.clip(c / max(np.hypot(a, b), 1e-300), -1.0, 1.0))
-        theta3 = np.stack([np.arctan2(b, a) + spread, np.arctan2(b, a) - spread], axis=1)
-        q2 = np.empty_like(theta3)
-        for k in range(2):
-            e = l1 + _rotate(u, theta3[:, k], np.broadcast_to(l2, r.shape))
-            q2[:, k] = np.arctan2(np.cross(e, r) @ u, np.einsum("ij,ij->i", e, r))
+        k = self._constants
+        r = (_rotate(self.a1, -q1, d) - (self.p2 - self.p1)) @ k["basis"]  # [N, 2] in-plane
+        c = 0.5 * (np.einsum("ij,ij->i", r, r) - k["c3"])
+        spread = np.arccos(np.clip(c / max(np.hypot(k["a3"], k["b3"]), 1e-300), -1.0, 1.0))
+        centre = np.arctan2(k["b3"], k["a3"])
+        theta3 = np.stack([centre + spread, centre - spread], axis=1)
+        cos, sin = np.cos(theta3), np.sin(theta3)
+        (x1, y1), (x2, y2) = k["link1"], k["link2"]
+        ex = x1 + cos * x2 - sin * y2  # e = link1 + R(theta3) link2, [N, 2] per branch
+        ey = y1 + sin * x2 + cos * y2
+        rx, ry = r[:, :1], r[:, 1:]
+        q2 = np.arctan2(ex * ry - ey * rx, ex * rx + ey * ry)
         return theta3, q2
 
     def solve(self, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
