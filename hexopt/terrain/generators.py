@@ -41,6 +41,17 @@ def _map(grid: Grid, heights: np.ndarray, generator: str, params: Params) -> Hei
     return HeightMap(heights, grid.resolution, grid.origin, describe(generator, params | common))
 
 
+def _window(grid: Grid, cx: float, cy: float, radius: float) -> tuple[slice, slice]:
+    """Rows and columns of the grid points within ``radius`` [m] (square) of ``(cx, cy)``."""
+
+    def span(centre: float, origin: float, count: int) -> slice:
+        low = int(np.floor((centre - radius - origin) / grid.resolution)) - 1
+        high = int(np.ceil((centre + radius - origin) / grid.resolution)) + 2
+        return slice(min(max(low, 0), count), min(max(high, 0), count))
+
+    return span(cy, grid.origin[1], grid.ny), span(cx, grid.origin[0], grid.nx)
+
+
 def flat(
     *, length: float = 3.0, width: float = 1.2, resolution: float = 0.01, origin: Origin = None,
     height: float = 0.0,
@@ -152,8 +163,10 @@ def stepping_stones(
         for j in range(int(np.floor(y0 / spacing)) - 1, int(np.ceil(y1 / spacing)) + 2):
             cx, cy = (np.array([i, j]) * spacing + rng.uniform(-jitter, jitter, 2)).tolist()
             top = rng.uniform(-variation, variation) if variation > 0.0 else 0.0
-            on = (np.abs(X - cx) <= size / 2.0) & (np.abs(Y - cy) <= size / 2.0)
-            heights[on] = top
+            rows, cols = _window(grid, cx, cy, size / 2.0)
+            wx, wy = X[rows, cols], Y[rows, cols]
+            on = (np.abs(wx - cx) <= size / 2.0) & (np.abs(wy - cy) <= size / 2.0)
+            heights[rows, cols][on] = top
     heights = flatten_start(X, Y, heights, flat_start)
     params: Params = {"stone_size": size, "spacing": spacing, "depth": depth, "jitter": jitter}
     params |= {"height_variation": variation, "seed": seed, "flat_start": flat_start}
@@ -192,10 +205,12 @@ def rubble(
         yaw, h = rng.uniform(0.0, np.pi), rock_height * rng.uniform(0.5, 1.0)
         if max(abs(cx), abs(cy)) - max(a, b) <= flat_start:
             continue
-        u = (X - cx) * np.cos(yaw) + (Y - cy) * np.sin(yaw)
-        v = -(X - cx) * np.sin(yaw) + (Y - cy) * np.cos(yaw)
+        rows, cols = _window(grid, cx, cy, max(a, b))
+        dx, dy = X[rows, cols] - cx, Y[rows, cols] - cy
+        u, v = dx * np.cos(yaw) + dy * np.sin(yaw), -dx * np.sin(yaw) + dy * np.cos(yaw)
         inside = 1.0 - (u / a) ** 2 - (v / b) ** 2
-        heights = np.maximum(heights, h * np.sqrt(np.clip(inside, 0.0, None)))
+        window = heights[rows, cols]
+        np.maximum(window, h * np.sqrt(np.clip(inside, 0.0, None)), out=window)
         placed += 1
     if placed < n_rocks:
         raise ConfigError(
