@@ -194,3 +194,15 @@ def test_load_by_description_path_and_folder():
         robot = load_robot(spec)
         assert robot.name == by_name.name and robot.foot_frames == by_name.foot_frames
         assert np.allclose(robot.tau_max, by_name.tau_max)
+
+
+def test_spec_reloads_the_same_robot(tmp_path):
+    """robot.spec loads the same robot again: shipped names stay names, files stay files."""
+    from test_robot_errors import leg_urdf
+
+    urdf = leg_urdf(tmp_path / "r.urdf", [("revolute", "0 0 1")] + [("revolute", "0 1 0")] * 2)
+    for spec in ("hyq", str(urdf), str(robots_dir() / "solo12")):
+        robot = load_robot(spec)
+        again = load_robot(robot.spec)
+        assert again.foot_frames == robot.foot_frames and again.name == robot.name
+    assert load_robot("hyq").spec == "hyq"

@@ -59,6 +59,7 @@ def robot_info(robot) -> dict:  # noqa: ANN001 - Robot
         }
     return {
         "name": robot.name,
+        "spec": robot.spec,
         "urdf": relative_to_repo(robot.urdf_path),
         "nq": robot.nq,
         "nv": robot.nv,

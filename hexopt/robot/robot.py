@@ -70,6 +70,25 @@ class Robot:
             )
         self._nominal_feet = feet
 
+    @property
+    def spec(self) -> str:
+        """What to pass to :func:`~hexopt.robot.load_robot` to get this robot again.
+
+        The shipped name (``"solo12"``), else the ``robot.toml`` or URDF path (relative to the
+        source tree when inside it). Store this rather than :attr:`urdf_path`: a description
+        adds foot contact frames and limit overrides that the URDF alone does not have.
+        """
+        from hexopt.paths import relative_to_repo
+        from hexopt.robot.description import shipped_robots
+
+        source = self.description.source
+        if source is None:
+            return relative_to_repo(self.urdf_path)
+        shipped = shipped_robots().get(self.name)
+        if shipped is not None and shipped.resolve() == source.resolve():
+            return self.name
+        return relative_to_repo(source)
+
     # --- sizes and names ---------------------------------------------------------------------
     @property
     def nq(self) -> int:
