@@ -206,3 +206,17 @@ def test_spec_reloads_the_same_robot(tmp_path):
         again = load_robot(robot.spec)
         assert again.foot_frames == robot.foot_frames and again.name == robot.name
     assert load_robot("hyq").spec == "hyq"
+
+
+def test_collision_model_loads_with_spheres_for_feet(hexapod):
+    """Pinocchio builds the hexapod's collision model: a sphere per foot (r = foot_radius) and
+    simple shapes (box, cylinders) for the links; no meshes."""
+    geometry = pin.buildGeomFromUrdf(
+        hexapod.model, str(hexapod.urdf_path), pin.GeometryType.COLLISION
+    )
+    kinds = {}
+    for obj in geometry.geometryObjects:
+        kinds.setdefault(type(obj.geometry).__name__, []).append(obj)
+    spheres = kinds.pop("Sphere")
+    assert len(spheres) == 6 and all(s.geometry.radius == hexapod.foot_radius for s in spheres)
+    assert set(kinds) <= {"Box", "Cylinder"} and len(kinds["Cylinder"]) == 18
