@@ -128,7 +128,8 @@ def test_numerical_ik_for_non_planar_legs(tmp_path):
 
 
 def test_bad_ik_arguments(robots):
-    """Unknown legs, methods and wrongly shaped targets are ConfigErrors with a hint."""
+    """Unknown legs, methods, wrongly shaped or non-finite targets and non-positive body
+    heights are ConfigErrors."""
     robot = robots["solo12"]
     with pytest.raises(ConfigError) as info:
         robot.leg_ik("tail", np.zeros(3))
@@ -137,6 +138,12 @@ def test_bad_ik_arguments(robots):
         robot.leg_ik("FL", np.zeros(3), method="magic")
     with pytest.raises(ConfigError):
         robot.leg_ik_batch("FL", np.zeros((4, 2)))
+    with pytest.raises(ConfigError, match="finite"):
+        robot.leg_ik_batch("FL", np.full((2, 3), np.nan))
+    with pytest.raises(ConfigError):
+        robot.leg_ik("FL", np.zeros(2))
+    with pytest.raises(ConfigError, match="positive"):
+        robot.standing_configuration(-0.1)
 
 
 def test_random_targets_verdicts_are_honest(robots):

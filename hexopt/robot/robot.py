@@ -240,9 +240,20 @@ class Robot:
             return self._numeric[name]
         return analytic
 
+    @staticmethod
+    def _targets(value: np.ndarray, name: str, shape: str) -> np.ndarray:
+        targets = np.asarray(value, dtype=float)
+        if (shape == "(3,)" and targets.size != 3) or (
+            shape == "(N, 3)" and (targets.ndim != 2 or targets.shape[1] != 3)
+        ):
+            raise ConfigError(name, targets.shape, f"must have shape {shape}")
+        if not np.all(np.isfinite(targets)):
+            raise ConfigError(name, "non-finite", "foot targets must be finite [m]")
+        return targets.reshape(-1, 3)
+
     def leg_ik(self, leg: str, foot_in_base: np.ndarray, *, method: str = "auto") -> LegIKResult:
         """Joint angles placing the foot of ``leg`` at ``foot_in_base`` [3] (base frame) [m]."""
-        target = np.asarray(foot_in_base, dtype=float).reshape(1, 3)
+        target = self._targets(foot_in_base, "foot_in_base", "(3,)")
         q, reachable, error = self._solver(leg, method).solve(target)
         return LegIKResult(q=q[0], reachable=bool(reachable[0]), error=float(error[0]))
 
@@ -253,9 +264,7 @@ class Robot:
 
         Reachable means an exact solution exists within the joint limits.
         """
-        targets = np.asarray(feet_in_base, dtype=float)
-        if targets.ndim != 2 or targets.shape[1] != 3:
-            raise ConfigError("feet_in_base", targets.shape, "must have shape (N, 3)")
+        targets = self._targets(feet_in_base, "feet_in_base", "(N, 3)")
         q, reachable, _ = self._solver(leg, method).solve(targets)
         return q, reachable
 
@@ -270,6 +279,8 @@ class Robot:
 
         """
         height = self.nominal_body_height if body_height is None else float(body_height)
+        if not (np.isfinite(height) and height > 0):
+            raise ConfigError("body_height", body_height, "must be a positive height [m]")
         joints = self.nominal_joint_angles.copy()
         for leg, nominal in zip(self.legs, self._nominal_feet):
             target = np.array([nominal[0], nominal[1], -height])
