@@ -18,8 +18,11 @@ class PlannerOptions:
     Attributes:
         beam_width: Nodes kept per search layer (one layer per gait phase); 1 is greedy.
         max_phases: Give up after this many phases [-].
-        stall_phases: Give up when the best distance to the goal has not shrunk by 1 cm for
-            this many phases (a dead end, not a loop).
+        stall_phases: A branch whose best distance to the goal has not shrunk by 1 cm for
+            this many phases is a dead end (the search backtracks).
+        max_expansions: Give up after expanding this many nodes in all.
+        max_backtracks: Give up after backing up from this many dead ends.
+        reserve: Children kept per layer for backtracking, in units of ``beam_width``.
         stride: Longest horizontal foot displacement of one step [m]; ``None`` takes 80 % of
             the reachable region's length along x. The body advances at most
             ``stride / n_phases`` per phase.
@@ -27,7 +30,8 @@ class PlannerOptions:
         lateral_offsets: Sideways body offsets per phase tried, as fractions of the largest
             advance.
         max_turn: Largest yaw change per phase [rad].
-        candidates_per_leg: Best footholds kept per swing leg and body pose before combining.
+        candidates_per_leg: Footholds kept per swing leg and body pose before combining: the
+            best ``candidates_per_leg - 1`` by score and the one furthest ahead.
         nms_radius: Non-maximum-suppression radius of foothold candidates [m].
         max_foothold_cost: Cells costlier than this are never stepped on (cost map in [0, 1]).
         edge_margin: Extra distance [m] candidates keep from the invalid border of the cost map.
@@ -50,12 +54,15 @@ class PlannerOptions:
 
     beam_width: int = 4
     max_phases: int = 400
-    stall_phases: int = 12
+    stall_phases: int = 8
+    max_expansions: int = 2000
+    max_backtracks: int = 10
+    reserve: int = 2
     stride: float | None = None
     advance_fractions: tuple[float, ...] = (1.0, 0.6, 0.3)
     lateral_offsets: tuple[float, ...] = (0.0, -0.5, 0.5)
     max_turn: float = 0.15
-    candidates_per_leg: int = 3
+    candidates_per_leg: int = 4
     nms_radius: float = 0.03
     max_foothold_cost: float = 0.6
     edge_margin: float = 0.0
@@ -73,7 +80,8 @@ class PlannerOptions:
     reach_resolution: float = 0.01
 
     def __post_init__(self) -> None:
-        for name in ("beam_width", "max_phases", "stall_phases", "candidates_per_leg"):
+        ints = ("beam_width", "max_phases", "stall_phases", "candidates_per_leg")
+        for name in (*ints, "max_expansions", "max_backtracks"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ConfigError(f"planner.{name}", value, "must be a positive integer")
@@ -102,6 +110,8 @@ class PlannerOptions:
             raise ConfigError(
                 "planner.advance_fractions", self.advance_fractions, "must lie in [0, 1]"
             )
+        if isinstance(self.reserve, bool) or not isinstance(self.reserve, int) or self.reserve < 0:
+            raise ConfigError("planner.reserve", self.reserve, "must be an integer >= 0")
         if not isinstance(self.refine_body, bool):
             raise ConfigError("planner.refine_body", self.refine_body, "must be true or false")
 

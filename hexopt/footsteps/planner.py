@@ -118,6 +118,7 @@ def plan_from_search(
         "stride": result.stride,
         "nodes_expanded": stats.nodes_expanded,
         "children_generated": stats.children_generated,
+        "backtracks": stats.backtracks,
         "rejections": dict(stats.rejections),
         "stability_margins": margins,
         "min_stability_margin": float(min(margins)) if margins else None,

@@ -9,8 +9,11 @@ time grows exponentially with plan length. Beam search keeps the ``beam_width`` 
 per phase (ranked by cost so far + that same phase-count estimate), so its work is linear in
 the plan length and bounded per phase (predictable, which the ≤ 125 ms target for 30 steps
 needs), and it is complete enough in practice at widths 4–8. It is not optimal and not
-complete: when every state of a layer is a dead end the search stops and reports how far it
-got and why — it never loops (``max_phases``, ``stall_phases``).
+complete, so it backtracks: when every child of a layer is rejected, or the layer makes no
+progress for ``stall_phases`` phases, it resumes from the best children cut from the deepest
+earlier layer (``reserve`` × ``beam_width`` are kept per layer), never revisiting a state. It
+stops — never loops — after ``max_backtracks`` backtracks, ``max_expansions`` expansions or
+when no layer has children left, and then reports how far it got and why.
 
 **Per phase** ``k`` (gait swing group ``G_k``): the body moves to a lattice pose (advances
 toward the goal, sideways offsets, a yaw step toward the goal heading; height = nominal above
@@ -100,8 +103,10 @@ class SearchStats:
     nodes_expanded: int = 0
     children_generated: int = 0
     layers: int = 0
+    backtracks: int = 0
     rejections: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
     last_layer: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
+    dead_ends: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
 
 
 @dataclass(frozen=True)
@@ -348,10 +353,9 @@ class FootstepSearch:
         ) ** 2
         score = opt.w_foothold * pcost[None, None, :] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score = np.where(ok, score, np.inf)
-        K = min(opt.candidates_per_leg, len(idx))
-        top = np.argpartition(score, K - 1, axis=2)[..., :K]  # [B, L, K]
-        top_score = np.take_along_axis(score, top, axis=2)
-        no_foot = ~np.isfinite(top_score[..., 0]) & stance_ok[:, None]
+        top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
+        K = top.shape[2]
+        no_foot = ~np.isfinite(top_score.min(axis=2)) & stance_ok[:, None]
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
         combos = np.array(list(product(range(K), repeat=L)), dtype=np.int64)  # [M, L]
         chosen = top[:, np.arange(L)[None, :], combos]  # [B, M, L]
@@ -418,6 +422,23 @@ class FootstepSearch:
             for j, o in zip(best, order)
         ]
 
+    @staticmethod
+    def _choices(
+        score: NDArray[np.float64], ahead: NDArray[np.float64], k: int
+    ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        """Per pose and leg, the ``k - 1`` best-scoring candidates and the one furthest ahead.
+
+        The furthest-ahead choice keeps long steps (over a gap) in play when nearer cheap
+        footholds would fill every slot. Returns ``[B, L, K]`` indices and their scores.
+        """
+        n = score.shape[2]
+        best = min(max(k - 1, 1), n)
+        top = np.argpartition(score, best - 1, axis=2)[..., :best]
+        if k >= 2 and n > best:
+            far = np.argmax(np.where(np.isfinite(score), ahead, -np.inf), axis=2)[..., None]
+            top = np.concatenate([top, far], axis=2)
+        return top, np.take_along_axis(score, top, axis=2)
+
     def _all_stance_children(
         self,
         node: SearchNode,
@@ -474,9 +495,9 @@ class FootstepSearch:
             progress: Optional tqdm-like bar (``update(n)``, ``set_postfix_str``).
 
         Raises:
-            PlanningError: the goal is off the map, the start is not standable, or the beam
-                died out / stalled / hit ``max_phases`` (``error.furthest`` is the
-                :class:`SearchFailure`).
+            PlanningError: the goal is off the map, the start is not standable, or every branch
+                died out / stalled / hit ``max_phases`` or ``max_expansions``
+                (``error.furthest`` is the :class:`SearchFailure`).
 
         """
         t0 = time.perf_counter()
@@ -489,78 +510,117 @@ class FootstepSearch:
             )
         node = self.start_node(*start, goal)
         stats = SearchStats()
-        beam, furthest = [node], node
-        best_dist, stalled = node.dist, 0
-        start_dist = node.dist
         if self._at_goal(np.array(node.dist), np.array(node.body[3]), goal):
             return SearchResult((node,), stats, self.stride, time.perf_counter() - t0)
-        reason = f"no plan within max_phases={self.opt.max_phases} phases"
-        for _ in range(self.opt.max_phases):
-            stats.last_layer = dict.fromkeys(REASONS, 0)
-            children: dict[tuple[Any, ...], SearchNode] = {}
-            for parent in beam:
-                for child in self.expand(parent, goal, stats):
-                    key = (
-                        *np.round(child.body[[0, 1]] / 0.005).astype(int),
-                        int(np.round(child.body[3] / 0.01)),
-                        *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
-                    )
-                    if key not in children or child.f < children[key].f:
-                        children[key] = child
-            for reason_key, count in stats.last_layer.items():
-                stats.rejections[reason_key] += count
-            stats.layers += 1
+        opt = self.opt
+        beam, furthest, start_dist = [node], node, node.dist
+        reserves: list[list[SearchNode]] = []  # per layer: children cut from the beam
+        best_dist, stalled = node.dist, 0
+        seen: set[tuple[Any, ...]] = set()
+        reason = ""
+        while True:
+            if stats.nodes_expanded >= opt.max_expansions:
+                reason = f"gave up after max_expansions={opt.max_expansions} expansions"
+                break
+            children = self._layer(beam, goal, stats, seen)
             if progress is not None:
                 progress.update(1)
+            dead = ""
             if not children:
                 worst = max(stats.last_layer, key=lambda r: stats.last_layer[r])
-                reason = f"every next step was rejected (mostly: {worst})"
-                break
-            beam = sorted(children.values(), key=lambda c: c.f)[: self.opt.beam_width]
-            reached = [
-                c for c in beam if self._at_goal(np.array(c.dist), np.array(c.body[3]), goal)
-            ]
-            if reached:
-                best = min(reached, key=lambda c: c.g)
-                return SearchResult(
-                    tuple(best.path()), stats, self.stride, time.perf_counter() - t0
-                )
-            lead = min(beam, key=lambda c: c.dist)
-            if lead.dist < furthest.dist:
-                furthest = lead
-            if progress is not None:
-                progress.set_postfix_str(f"{lead.dist:.2f} m to go")
-            if lead.dist < best_dist - 0.01:
-                best_dist, stalled = lead.dist, 0
+                dead = f"every next step was rejected (mostly: {worst})"
+            elif children[0].phase >= opt.max_phases:
+                dead = f"no plan within max_phases={opt.max_phases} phases"
             else:
-                stalled += 1
-                if stalled >= self.opt.stall_phases:
-                    reason = f"no progress for {stalled} phases (a dead end)"
-                    break
+                beam = children[: opt.beam_width]
+                reserves.append(children[opt.beam_width : opt.beam_width * (1 + opt.reserve)])
+                reached = [
+                    c for c in beam if self._at_goal(np.array(c.dist), np.array(c.body[3]), goal)
+                ]
+                if reached:
+                    best = min(reached, key=lambda c: c.g)
+                    return SearchResult(
+                        tuple(best.path()), stats, self.stride, time.perf_counter() - t0
+                    )
+                lead = min(beam, key=lambda c: c.dist)
+                furthest = lead if lead.dist < furthest.dist else furthest
+                if progress is not None:
+                    progress.set_postfix_str(f"{furthest.dist:.2f} m to go")
+                if lead.dist < best_dist - 0.01:
+                    best_dist, stalled = lead.dist, 0
+                else:
+                    stalled += 1
+                    if stalled >= opt.stall_phases:
+                        dead = f"no progress for {stalled} phases"
+            if not dead:
+                continue
+            # Dead end: back up to the deepest layer that still has unexplored children.
+            reason = dead
+            for key, count in stats.last_layer.items():
+                stats.dead_ends[key] += count
+            while reserves and not reserves[-1]:
+                reserves.pop()
+            if not reserves or stats.backtracks >= opt.max_backtracks:
+                if reserves:
+                    reason += f" (and {stats.backtracks} backtracks did not help)"
+                break
+            stats.backtracks += 1
+            beam = reserves[-1][: opt.beam_width]
+            reserves[-1] = reserves[-1][opt.beam_width :]
+            best_dist, stalled = min(c.dist for c in beam), 0
         failure = SearchFailure(reason, furthest, stats, start_dist)
         raise PlanningError(_failure_message(failure, goal), furthest=failure, hint=_hint(stats))
+
+    def _layer(
+        self, beam: list[SearchNode], goal: Goal, stats: SearchStats, seen: set[tuple[Any, ...]]
+    ) -> list[SearchNode]:
+        """Expand every node of the beam; return the new distinct children, best first.
+
+        Children equal (to 5 mm, 0.01 rad) to a state generated before are dropped, so
+        backtracking never explores a state twice.
+        """
+        stats.last_layer = dict.fromkeys(REASONS, 0)
+        children: dict[tuple[Any, ...], SearchNode] = {}
+        for parent in beam:
+            for child in self.expand(parent, goal, stats):
+                key = (
+                    *np.round(child.body[[0, 1]] / 0.005).astype(int),
+                    int(np.round(child.body[3] / 0.01)),
+                    *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
+                )
+                if key in seen and key not in children:
+                    continue
+                if key not in children or child.f < children[key].f:
+                    children[key] = child
+        seen.update(children)
+        for key, count in stats.last_layer.items():
+            stats.rejections[key] += count
+        stats.layers += 1
+        return sorted(children.values(), key=lambda c: c.f)
 
 
 def _failure_message(failure: SearchFailure, goal: Goal) -> str:
     node = failure.furthest
     assert node is not None
     done = 100.0 * (1.0 - node.dist / failure.start_distance) if failure.start_distance else 0.0
-    counts = ", ".join(f"{k}: {v}" for k, v in failure.stats.last_layer.items() if v)
+    counts = ", ".join(f"{k}: {v}" for k, v in failure.stats.dead_ends.items() if v)
     return (
         f"footstep search found no path to the goal ({goal.x:.2f}, {goal.y:.2f}) m: "
         f"{failure.reason}; furthest state after {node.phase} phases has the body at "
         f"({node.body[0]:.3f}, {node.body[1]:.3f}) m, {node.dist:.3f} m from the goal "
-        f"({done:.0f} % of the way); {failure.stats.nodes_expanded} nodes expanded"
-        + (f"; rejections in the last layer: {counts}" if counts else "")
+        f"({done:.0f} % of the way); {failure.stats.nodes_expanded} nodes expanded, "
+        f"{failure.stats.backtracks} backtracks"
+        + (f"; steps rejected at the dead ends: {counts}" if counts else "")
     )
 
 
 def _hint(stats: SearchStats) -> str:
-    worst = max(stats.last_layer, key=lambda r: stats.last_layer[r])
-    if stats.last_layer[worst] == 0:
+    worst = max(stats.dead_ends, key=lambda r: stats.dead_ends[r])
+    if stats.dead_ends[worst] == 0:
         return "the goal may be too far or the beam too narrow: raise planner.beam_width"
     return {
-        REASONS[0]: "the body cannot follow the terrain: try another body_height or path",
+        REASONS[0]: "a foot was left behind: no safe foothold within planner.stride ahead "
+        "(a gap or unsafe patch too wide?), or the body cannot follow the terrain height",
         REASONS[1]: "no safe cell within reach: the gap or rough patch is wider than a stride",
         REASONS[2]: "lower planner.min_foot_distance or raise candidates_per_leg",
         REASONS[3]: "lower planner.stability_margin or use a gait with more feet down",
