@@ -120,6 +120,30 @@ def _window_sums(a: NDArray[np.float64], size: int) -> NDArray[np.float64]:
     return s[size:, size:] - s[:-size, size:] - s[size:, :-size] + s[:-size, :-size]
 
 
+def _patch_norms(
+    heights: NDArray[np.float64], padded: NDArray[np.float64], spec: PatchSpec, chunk: int = 256
+) -> NDArray[np.float64]:
+    """``‖c‖²`` [m²] of the patch of every cell (rows without a whole patch: 0), float64.
+
+    Box sums of ``H − r`` and ``(H − r)²`` per chunk of rows, ``r`` a height of the chunk, so
+    ``Σ (H − c)² = S₂ − 2 (c − r) S₁ + size² (c − r)²`` loses nothing to large offsets.
+    """
+    ny, nx = heights.shape
+    k, size = spec.half, spec.size
+    norms = np.zeros((ny, nx))
+    for r0 in range(k, ny - k, chunk):
+        r1 = min(r0 + chunk, ny - k)
+        reference = float(heights[r0, nx // 2])
+        band = padded[r0 - k : r1 + k] - reference
+        if spec.relative_to_centre:
+            centre = heights[r0:r1] - reference
+        else:
+            centre = np.full((r1 - r0, nx), -reference)
+        s1, s2 = _window_sums(band, size), _window_sums(band * band, size)
+        norms[r0:r1] = np.maximum(s2 - 2.0 * centre * s1 + size * size * centre * centre, 0.0)
+    return norms
+
+
 def feature_bands(
     heightmap: HeightMap,
     bank: TemplateBank,
@@ -186,6 +210,7 @@ class _BandContext:
 
     heights: NDArray[np.float64]
     padded: NDArray[np.float64]
+    norms: NDArray[np.float64]
     weights: NDArray
     spec: PatchSpec
     dtype: np.dtype
@@ -210,9 +235,7 @@ def _compute_band(
         centre = heights[r0:r1] - reference
     else:
         centre = np.full((rows, nx), -reference)
-    s1, s2 = _window_sums(band, size), _window_sums(band * band, size)
-    norms = s2 - 2.0 * centre * s1 + n_patch * centre * centre
-    q[n_patch + 1] = np.maximum(norms, 0.0).reshape(-1)
+    q[n_patch + 1] = ctx.norms[r0:r1].reshape(-1)
     q[n_patch + 2] = centre.reshape(-1)
     if target is None:
         block = np.matmul(q.T, ctx.weights).reshape(rows, nx, -1)
@@ -247,9 +270,11 @@ def _bands(
     heights = heightmap.heights
     ny, nx = heights.shape
     k = spec.half
+    padded = np.pad(heights, ((0, 0), (k, k)), mode="edge")
     ctx = _BandContext(
         heights=heights,
-        padded=np.pad(heights, ((0, 0), (k, k)), mode="edge"),
+        padded=padded,
+        norms=_patch_norms(heights, padded, spec),
         weights=_augmented_templates(bank, h, dtype),
         spec=spec,
         dtype=dtype,
