@@ -33,6 +33,7 @@ class CostWeights:
         body_level: Roll and pitch of the base (``qx² + qy²`` of its quaternion).
         body_tracking: Base position minus the plan's interpolated body path [m²].
         swing_tracking: Swing feet minus the plan's swing arc (lift-off → apex → touch-down) [m²].
+        stance_velocity: Stance-foot velocity at the knots after touch-down [m²/s²].
 
     """
 
@@ -44,6 +45,7 @@ class CostWeights:
     body_level: float = 10.0
     body_tracking: float = 1e2
     swing_tracking: float = 1e2
+    stance_velocity: float = 1e4
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -90,6 +92,8 @@ class TrajoptOptions:
         tolerance: Convergence tolerance of the solver (IPOPT ``tol``).
         constraint_tolerance: Acceptable constraint violation (IPOPT ``constr_viol_tol``).
         expand: Expand the MX graph to SX before solving (faster evaluations, slower build).
+        diagnose: After a failed solve, re-solve with the limits made elastic to name the limits
+            that cannot be met (:mod:`hexopt.trajopt.diagnosis`).
         print_level: Solver verbosity (0 silent).
 
     """
@@ -116,6 +120,7 @@ class TrajoptOptions:
     tolerance: float = 1e-6
     constraint_tolerance: float = 1e-7
     expand: bool = True
+    diagnose: bool = True
     print_level: int = 0
 
     def __post_init__(self) -> None:
@@ -240,6 +245,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "tolerance": (int, float),
     "constraint_tolerance": (int, float),
     "expand": (bool,),
+    "diagnose": (bool,),
     "print_level": (int,),
 }
 

@@ -25,6 +25,7 @@ GRAVITY = 9.81
 WRENCH_REL_TOL = 1e-4  # base-wrench residual ≤ 1e-4·m·g (issue 5)
 FORCE_TOL = 1e-6  # friction / normal / swing-force tolerance, relative to m·g
 STANCE_DRIFT_TOL = 1e-3  # [m]
+STANCE_SPEED_TOL = 1e-3  # [m/s] residual slip speed at the knots (1 mm/s: < 1 mm over a stance)
 CLEARANCE_TOL = 5e-4  # [m]
 INTEGRATION_TOL = 1e-6  # [m, rad, m/s, rad/s]
 KINEMATICS_TOL = 1e-6  # file feet/com vs forward kinematics [m]
@@ -120,7 +121,7 @@ def verify_trajectory(
         Check.bound(
             "stance_foot_velocity",
             stance_vel.max(),
-            1e-5,
+            STANCE_SPEED_TOL,
             unit="m/s",
             description="max stance foot speed at the knots",
         )

@@ -1,0 +1,103 @@
+"""Initial guess of the NLP from the plan: interpolated body, IK joints, static forces.
+
+The guess configurations are also the references ``q_ref`` of the NLP's local coordinates
+(:mod:`hexopt.trajopt.chart`), so the optimiser starts at ``delta = 0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
+
+from hexopt.trajopt.schedule import KnotSchedule
+
+GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class InitialGuess:
+    """Guess at every knot (robot foot order).
+
+    Attributes:
+        q: ``[N, nq]`` configurations (body from the plan, legs by IK).
+        v: ``[N, nv]`` finite-difference velocities (zero at both ends).
+        a: ``[N, nv]`` finite-difference accelerations.
+        forces: ``[N, nf, 3]`` static force distribution over the stance feet [N].
+        unreachable: ``(knot, leg)`` pairs whose IK target was out of reach.
+
+    """
+
+    q: NDArray[np.float64]
+    v: NDArray[np.float64]
+    a: NDArray[np.float64]
+    forces: NDArray[np.float64]
+    unreachable: tuple[tuple[int, str], ...]
+
+
+def static_forces(
+    feet: NDArray[np.float64], com: NDArray[np.float64], weight: float
+) -> NDArray[np.float64]:
+    """Least-norm forces ``[n, 3]`` on feet ``[n, 3]`` balancing ``weight`` [N] at ``com`` [3].
+
+    Solves ``Σ f_i = (0, 0, weight)`` and ``Σ (p_i − c) × f_i = 0`` in the least-squares sense.
+    """
+    n = len(feet)
+    if n == 0:
+        return np.zeros((0, 3))
+    rows = np.zeros((6, 3 * n))
+    for i, p in enumerate(feet):
+        r = p - com
+        rows[:3, 3 * i : 3 * i + 3] = np.eye(3)
+        rows[3:, 3 * i : 3 * i + 3] = np.array(
+            [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]]
+        )
+    wrench = np.array([0.0, 0.0, weight, 0.0, 0.0, 0.0])
+    return (np.linalg.pinv(rows) @ wrench).reshape(n, 3)
+
+
+def initial_guess(robot: Any, schedule: KnotSchedule) -> InitialGuess:
+    """Guess the trajectory from the plan's schedule.
+
+    Args:
+        robot: A loaded :class:`hexopt.robot.Robot`.
+        schedule: Knot grid of the plan, legs in the robot's order
+            (:meth:`KnotSchedule.in_leg_order`).
+
+    """
+    model = robot.model
+    n = schedule.n
+    quats = schedule.body_quaternions()
+    q = np.tile(robot.standing_configuration(), (n, 1))
+    unreachable: list[tuple[int, str]] = []
+    for k in range(n):
+        q[k, :3] = schedule.body_position[k]
+        q[k, 3:7] = quats[k]
+        rot = Rotation.from_quat(quats[k]).as_matrix()
+        for i, leg in enumerate(robot.leg_names):
+            target_world = schedule.swing_reference[k, i]
+            result = robot.leg_ik(leg, rot.T @ (target_world - schedule.body_position[k]))
+            if not result.reachable:
+                unreachable.append((k, leg))
+            q[k, robot.leg_q_indices(leg)] = np.clip(
+                result.q,
+                robot.q_lower[robot.leg_q_indices(leg) - 7],
+                robot.q_upper[robot.leg_q_indices(leg) - 7],
+            )
+    v = np.zeros((n, model.nv))
+    dt = schedule.dt
+    for k in range(1, n - 1):
+        v[k] = pin.difference(model, q[k - 1], q[k + 1]) / (dt[k - 1] + dt[k])
+    a = np.zeros((n, model.nv))
+    a[:-1] = np.diff(v, axis=0) / dt[:, None]
+    forces = np.zeros((n, len(robot.leg_names), 3))
+    weight = robot.mass * GRAVITY
+    for k in range(n):
+        stance = np.flatnonzero(schedule.contact[k])
+        feet = schedule.footholds[k, stance]
+        forces[k, stance] = static_forces(feet, robot.com(q[k]), weight)
+    return InitialGuess(q, v, a, forces, tuple(unreachable))
