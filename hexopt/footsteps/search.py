@@ -98,7 +98,7 @@ class SearchNode:
 
 @dataclass
 class SearchStats:
-    """Counters of a search: work done and why children were rejected."""
+    """Counters of a search: work done and why body poses were rejected (first failing test)."""
 
     nodes_expanded: int = 0
     children_generated: int = 0
@@ -336,7 +336,7 @@ class FootstepSearch:
         # Candidate footholds of each swing leg at each pose.
         idx = self._window(node.feet[S, :2], nominal_xy)
         if len(idx) == 0 or not stance_ok.any():
-            stats.last_layer[REASONS[1]] += B * L if len(idx) == 0 else 0
+            stats.last_layer[REASONS[1]] += int(stance_ok.sum())
             return []
         pts, pcost = self.cands.points[idx], self.cands.cost[idx]
         local = self._local(np.broadcast_to(pts, (B, len(idx), 3)), body)  # [B, C, 3]
@@ -355,7 +355,7 @@ class FootstepSearch:
         score = np.where(ok, score, np.inf)
         top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
         K = top.shape[2]
-        no_foot = ~np.isfinite(top_score.min(axis=2)) & stance_ok[:, None]
+        no_foot = ~np.isfinite(top_score.min(axis=2)).all(axis=1) & stance_ok
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
         combos = np.array(list(product(range(K), repeat=L)), dtype=np.int64)  # [M, L]
         chosen = top[:, np.arange(L)[None, :], combos]  # [B, M, L]
@@ -382,14 +382,16 @@ class FootstepSearch:
             else np.ones(len(bi), bool)
         )
         geo_ok = (spacing >= opt.min_foot_distance) & order_ok
-        stats.last_layer[REASONS[2]] += int((~geo_ok).sum())
+        geo_any = np.bincount(bi, weights=geo_ok, minlength=B) > 0
+        stats.last_layer[REASONS[2]] += int((stance_ok & ~no_foot & ~geo_any).sum())
         # Static stability now (stance feet of this phase) and next (with the new footholds).
         com = self._com(body)
         m_now = stability_margins(np.broadcast_to(node.feet[T], (B, len(T), 3)), True, com)
         m_next = stability_margins(feet[:, stance_next], True, com[bi])
         margin = np.minimum(m_now[bi], m_next)
         stable = margin >= opt.stability_margin
-        stats.last_layer[REASONS[3]] += int((geo_ok & ~stable).sum())
+        both_any = np.bincount(bi, weights=geo_ok & stable, minlength=B) > 0
+        stats.last_layer[REASONS[3]] += int((geo_any & ~both_any).sum())
         keep = np.flatnonzero(geo_ok & stable)
         if len(keep) == 0:
             return []
@@ -610,7 +612,7 @@ def _failure_message(failure: SearchFailure, goal: Goal) -> str:
         f"({node.body[0]:.3f}, {node.body[1]:.3f}) m, {node.dist:.3f} m from the goal "
         f"({done:.0f} % of the way); {failure.stats.nodes_expanded} nodes expanded, "
         f"{failure.stats.backtracks} backtracks"
-        + (f"; steps rejected at the dead ends: {counts}" if counts else "")
+        + (f"; body poses rejected at the dead ends: {counts}" if counts else "")
     )
 
 
