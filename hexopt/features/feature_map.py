@@ -10,11 +10,14 @@ band of rows are laid out as a matrix ``Q`` with one column per cell (im2col: th
 patch heights minus a band reference height, then 1, ``‖c‖²`` and the centre height) and
 multiplied once by the augmented template matrix ``W = [2h·T, −h‖t‖², −h, −2h Σt]``
 (:func:`_augmented_templates`): ``Qᵀ W`` *is* ``−h Σ (t − c)²``, so one GEMM (BLAS) and one
-in-place ``exp`` give the features. ``‖c‖²`` comes from box sums in float64. Subtracting a band
-reference before the float32 cast keeps precision on maps far from z = 0. Bands hold about
-``tile²`` cells, so the work memory is ``≈ tile² · (size² + 3 + n)`` numbers whatever the map
-size; the output itself can be any array of the right shape (e.g. a ``numpy.memmap``) via
-``out=``, or consumed band by band with :func:`feature_bands`.
+in-place ``exp`` give the features. ``‖c‖²`` of every cell comes first, from box sums in
+float64 (:func:`_patch_norms`). Subtracting a band reference before the float32 cast keeps
+precision on maps far from z = 0. Bands hold about ``tile²`` cells and run on a thread pool
+(BLAS limited to one thread per worker meanwhile), so im2col, GEMM and ``exp`` use every core.
+Memory: the map, its padded copy and ``‖c‖²`` (3 × 8 B a cell), plus per worker two bands of
+``tile² · (size² + 3)`` numbers; the output is any array of the right shape (``out=``, e.g.
+a ``numpy.memmap``: 4000² cells × 115 float32 are 7.4 GB), or is consumed band by band with
+:func:`feature_bands`, which is how a cost map of any size stays in a few hundred MB.
 
 Cells within ``size // 2`` cells of the map edge have no whole patch; their features are NaN.
 Values are clipped to ``[0, 1]`` (float rounding can push ``Σ (t − c)²`` a hair below 0).

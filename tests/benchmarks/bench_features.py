@@ -14,7 +14,8 @@ are run in interleaved pairs and the median of the per-pair ratios is reported, 
 and in CPU time (``process_time``, all threads), since the machine may be shared. Then, in a fresh
 subprocess so nothing else counts, the features of a ``--big × --big`` map (default 4000²)
 are reduced band by band (a linear score ``w·x``, as a cost map does) and the peak memory is
-measured with ``tracemalloc`` (numpy buffers) and ``ru_maxrss`` (whole process); the goal is
+measured with ``tracemalloc`` (numpy buffers) and the process's peak RSS (``VmHWM``, which,
+unlike ``ru_maxrss``, does not inherit the parent's peak across ``exec``); the goal is
 < 2 GB. The full ``[4000, 4000, 115]`` float32 output alone is 7.4 GB, so it can only be
 written to a memory map (``--memmap`` also measures that path; it writes the file to a
 temporary folder).
@@ -41,6 +42,17 @@ DESCRIPTION = "feature_map vs per-patch loop and bare GEMM; memory on a 4000 × 
 _MEMORY_PROBE = r"""
 import json, resource, sys, tempfile, time, tracemalloc
 import numpy as np
+
+def peak_rss():
+    # VmHWM (this process image's peak RSS, reset by exec); ru_maxrss survives exec on Linux.
+    try:
+        for line in open("/proc/self/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
 from hexopt.features import feature_bands, feature_map, template_bank
 from hexopt.terrain import make_terrain
 side, memmap = int(sys.argv[1]), sys.argv[2] == "1"
@@ -48,7 +60,7 @@ span = (side - 1) * 0.01
 hm = make_terrain("fractal", length=span, width=span, resolution=0.01, flat_start=0.0)
 bank = template_bank("115")
 w = np.random.default_rng(0).normal(size=len(bank)).astype(np.float32)
-rss_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+rss_before = peak_rss()
 tracemalloc.start()
 start = time.perf_counter()
 score = np.full(hm.shape, np.nan, dtype=np.float32)
@@ -58,7 +70,7 @@ seconds = time.perf_counter() - start
 result = {"cells": hm.ny * hm.nx, "stream_seconds": seconds,
           "stream_tracemalloc_peak_bytes": tracemalloc.get_traced_memory()[1],
           "rss_before_bytes": rss_before,
-          "stream_peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}
+          "stream_peak_rss_bytes": peak_rss()}
 if memmap:
     tracemalloc.reset_peak()
     with tempfile.TemporaryDirectory() as folder:
@@ -69,7 +81,7 @@ if memmap:
         out.flush()
         result["memmap_seconds"] = time.perf_counter() - start
         result["memmap_tracemalloc_peak_bytes"] = tracemalloc.get_traced_memory()[1]
-        result["memmap_peak_rss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+        result["memmap_peak_rss_bytes"] = peak_rss()
         del out
 print(json.dumps(result))
 """
