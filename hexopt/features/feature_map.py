@@ -123,6 +123,15 @@ def _window_sums(a: NDArray[np.float64], size: int) -> NDArray[np.float64]:
     return s[size:, size:] - s[:-size, size:] - s[size:, :-size] + s[:-size, :-size]
 
 
+def _centre(
+    heights: NDArray[np.float64], r0: int, r1: int, reference: float, spec: PatchSpec
+) -> NDArray[np.float64]:
+    """``c₀`` of rows ``r0:r1``: centre heights minus ``reference`` (absolute patches: ``−r``)."""
+    if spec.relative_to_centre:
+        return heights[r0:r1] - reference
+    return np.full((r1 - r0, heights.shape[1]), -reference)
+
+
 def _patch_norms(
     heights: NDArray[np.float64], padded: NDArray[np.float64], spec: PatchSpec, chunk: int = 256
 ) -> NDArray[np.float64]:
@@ -138,10 +147,7 @@ def _patch_norms(
         r1 = min(r0 + chunk, ny - k)
         reference = float(heights[r0, nx // 2])
         band = padded[r0 - k : r1 + k] - reference
-        if spec.relative_to_centre:
-            centre = heights[r0:r1] - reference
-        else:
-            centre = np.full((r1 - r0, nx), -reference)
+        centre = _centre(heights, r0, r1, reference, spec)
         s1, s2 = _window_sums(band, size), _window_sums(band * band, size)
         norms[r0:r1] = np.maximum(s2 - 2.0 * centre * s1 + size * size * centre * centre, 0.0)
     return norms
@@ -234,10 +240,7 @@ def _compute_band(
     reference = float(heights[r0, nx // 2])
     band = ctx.padded[r0 - k : r1 + k] - reference
     _im2col(band.astype(ctx.dtype), size, rows, nx, q[:n_patch])
-    if spec.relative_to_centre:
-        centre = heights[r0:r1] - reference
-    else:
-        centre = np.full((rows, nx), -reference)
+    centre = _centre(heights, r0, r1, reference, spec)
     q[n_patch + 1] = ctx.norms[r0:r1].reshape(-1)
     q[n_patch + 2] = centre.reshape(-1)
     if target is None:
