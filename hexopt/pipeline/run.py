@@ -243,7 +243,7 @@ def run_problem(
         plan = _plan_footsteps(problem, terrain, costmap, robot, progress)
         note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
     with clock.stage("trajectory NLP") as note:
-        from hexopt.trajopt import optimize_plan
+        from hexopt.trajopt.optimize import optimize_plan
 
         result = optimize_plan(plan, terrain, robot, problem.trajopt)
         facts = solver_facts(result)
@@ -256,7 +256,7 @@ def run_problem(
     with clock.stage("verification") as note:
         report = None
         if trajectory is not None:
-            from hexopt.verify import verify_trajectory
+            from hexopt.verify.verify import verify_trajectory
 
             report = verify_trajectory(trajectory, robot=robot)
             failed = [c.name for c in report.failed]
@@ -312,19 +312,36 @@ def run_problem(
 def _plan_footsteps(
     problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool
 ) -> Any:
-    """Call the footstep search with the problem's start, goal, gait and planner options."""
-    from hexopt.footsteps import plan_footsteps
+    """Run the footstep search with the problem's start, goal, gait and planner options."""
+    from tqdm import tqdm
 
-    return plan_footsteps(
-        terrain,
-        costmap,
-        robot,
-        start=problem.start,
-        goal=problem.goal,
-        gait=problem.gait,
-        options=problem.planner,
-        progress=progress,
-    )
+    from hexopt.footsteps.planner import plan_footsteps
+    from hexopt.footsteps.search import Goal
+    from hexopt.footsteps.walker import LegGeometry
+    from hexopt.gait import make_gait
+
+    options = problem.planner
+    body_height = problem.robot.body_height
+    if body_height is None:
+        body_height = options.body_height
+    geom = LegGeometry.from_robot(robot, body_height, resolution=options.reach_resolution)
+    gait = make_gait(problem.gait, tuple(robot.leg_names), robot.hip_positions)
+    goal = Goal(problem.goal.x, problem.goal.y, problem.goal.tolerance, problem.goal.yaw)
+    start = (problem.start.x, problem.start.y, problem.start.yaw)
+    with tqdm(desc="footsteps", unit="phase", disable=not progress, leave=False) as bar:
+        return plan_footsteps(
+            terrain,
+            costmap.cost,
+            getattr(costmap, "valid", None),
+            geom,
+            gait,
+            start,
+            goal,
+            options,
+            robot=problem.robot.spec,
+            terrain_file="terrain.npz",
+            progress=bar,
+        )
 
 
 def format_summary(result: PipelineResult) -> str:

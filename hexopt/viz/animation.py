@@ -56,8 +56,9 @@ def render_animation(
     *,
     terrain: HeightMap | None = None,
     fps: float = 12.0,
-    max_frames: int = 80,
+    max_frames: int = 60,
     window: float = 0.9,
+    max_cells: int = 90,
     dpi: int = 90,
     progress: bool = True,
 ) -> Path:
@@ -78,6 +79,7 @@ def render_animation(
         fps: Frames per second of the GIF.
         max_frames: Most frames written.
         window: Side of the terrain patch around the robot [m].
+        max_cells: Terrain surface thinned to at most this many cells a side.
         dpi: Resolution of the frames.
         progress: Show a progress bar.
 
@@ -125,11 +127,31 @@ def render_animation(
             [], [], [], ls="none", marker="o", ms=4, mfc="white", mec="#D55E00", zorder=11
         )
         (com_mark,) = ax.plot([], [], [], ls="none", marker="x", ms=5, color="black", zorder=11)
-        surface = None
+        if terrain is not None:
+            path_x, path_y = qs[:, 0], qs[:, 1]
+            region = (
+                path_x.min() - half,
+                path_x.max() + half,
+                path_y.min() - half,
+                path_y.max() + half,
+            )
+            gx, gy, gz = _crop(terrain, region, max_cells)
+            ax.plot_surface(
+                gx,
+                gy,
+                gz,
+                cmap="terrain",
+                linewidth=0,
+                antialiased=False,
+                alpha=0.85,
+                zorder=1,
+                axlim_clip=True,
+                vmin=float(terrain.heights.min()) - 0.05,
+                vmax=float(terrain.heights.max()) + 0.05,
+            )
         writer = PillowWriter(fps=fps)
 
         def write(tmp: Path) -> None:
-            nonlocal surface
             with writer.saving(fig, str(tmp), dpi):
                 frames = tqdm(
                     range(len(times)),
@@ -142,22 +164,6 @@ def render_animation(
                     shape = shapes[k]
                     cx, cy = qs[k, 0], qs[k, 1]
                     box = (cx - half, cx + half, cy - half, cy + half)
-                    if terrain is not None:
-                        if surface is not None:
-                            surface.remove()
-                        gx, gy, gz = _crop(terrain, box, 36)
-                        surface = ax.plot_surface(
-                            gx,
-                            gy,
-                            gz,
-                            cmap="terrain",
-                            linewidth=0,
-                            antialiased=False,
-                            alpha=0.85,
-                            zorder=1,
-                            vmin=float(terrain.heights.min()),
-                            vmax=float(terrain.heights.max()) + 0.05,
-                        )
                     base_line.set_data_3d(shape.base[:, 0], shape.base[:, 1], shape.base[:, 2])
                     for line, (a, b) in zip(link_lines, shape.links):
                         line.set_data_3d([a[0], b[0]], [a[1], b[1]], [a[2], b[2]])

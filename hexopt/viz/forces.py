@@ -82,7 +82,7 @@ def plot_contact_forces(
                     ax.axvspan(start, end, color=SWING_SHADE, alpha=0.15, lw=0, zorder=0)
             axes[i, 0].plot(t, fn[:, i], color=colours[i])
             axes[i, 0].set_ylim(min(0.0, float(fn[:, i].min()) * 1.1), f_top)
-            axes[i, 0].set_ylabel(f"{labels[i]}\n$f_n$ [N]", fontsize=7)
+            axes[i, 0].set_ylabel(f"{labels[i]}\nnormal [N]", fontsize=7)
             use = np.where(
                 stance & (fn[:, i] > 1e-9), ft[:, i] / np.maximum(mu * fn[:, i], 1e-12), np.nan
             )

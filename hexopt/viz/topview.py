@@ -34,20 +34,32 @@ def support_polygon(points: NDArray[np.float64]) -> NDArray[np.float64]:
     return xy[hull.vertices]
 
 
-def _draw_plan(ax: Axes, plan: FootstepPlan, colours: list[Any], numbers: bool) -> None:
+def polygon_phases(plan: FootstepPlan, max_polygons: int) -> list[int]:
+    """Phases whose support polygon is drawn: swing phases, thinned evenly to ``max_polygons``."""
+    swings = [k for k, phase in enumerate(plan.phases) if phase.swing_legs]
+    if len(swings) <= max_polygons:
+        return swings
+    picks = np.unique(np.round(np.linspace(0, len(swings) - 1, max_polygons)).astype(int))
+    return [swings[i] for i in picks]
+
+
+def _draw_plan(
+    ax: Axes, plan: FootstepPlan, colours: list[Any], numbers: bool, max_polygons: int
+) -> None:
     legs = plan.leg_names
-    for k, phase in enumerate(plan.phases):
+    for k in polygon_phases(plan, max_polygons):
+        phase = plan.phases[k]
         before = plan.footholds_before(k)
         stance = [i for i, leg in enumerate(legs) if leg not in phase.swing_legs]
-        if phase.swing_legs and len(stance) >= 2:
+        if len(stance) >= 2:
             hull = support_polygon(before[stance])
             ax.add_patch(
                 Polygon(
                     hull,
                     closed=True,
                     facecolor="none",
-                    edgecolor="0.15",
-                    alpha=0.35,
+                    edgecolor="0.1",
+                    alpha=0.55,
                     linewidth=0.6,
                     zorder=2,
                 )
@@ -112,6 +124,7 @@ def plot_top_view(
     trajectory: TrajectoryData | None = None,
     goal: tuple[float, float] | None = None,
     numbers: bool = True,
+    max_polygons: int = 8,
     title: str | None = None,
 ) -> Figure:
     """Terrain (and cost map) seen from above with the plan drawn over it.
@@ -120,13 +133,15 @@ def plot_top_view(
         terrain: Height map; drawn in cm relative to its lowest point.
         plan: Footstep plan: each new foothold is a filled dot in its leg's colour numbered by
             the phase (1-based) that places it; initial footholds are hollow; the support
-            polygon of the stance feet of every swing phase is a faint grey outline; ``+``
-            marks the planned base position at the end of each phase.
+            polygon of the stance feet of (up to ``max_polygons``) swing phases is a grey
+            outline; ``+`` marks the planned base position at the end of each phase.
         costmap: ``[ny, nx]`` foothold cost (0 good … 1 bad) on the terrain's grid; when given
             it gets a panel of its own with the same overlay.
         trajectory: Optimised trajectory: its CoM path is drawn as a line.
         goal: Goal position (x, y) [m], drawn as a star.
         numbers: Write the step numbers next to the footholds.
+        max_polygons: Most support polygons drawn (evenly spread over the swing phases), so
+            long plans stay readable.
         title: Figure title.
 
     """
@@ -141,7 +156,8 @@ def plot_top_view(
         fig = new_figure(width, max(height, 2.5))
         axes = fig.subplots(rows, cols, squeeze=False).ravel()
         heights_cm = (terrain.heights - terrain.heights.min()) * 100
-        layers = [(heights_cm, "terrain", "terrain height [cm]", None, None)]
+        top = max(float(heights_cm.max()), 1.0)
+        layers = [(heights_cm, "terrain", "terrain height [cm]", -0.25 * top, top)]
         if costmap is not None:
             layers.append((np.asarray(costmap, dtype=float), "magma_r", "foothold cost", 0.0, 1.0))
         legs = plan.leg_names if plan is not None else ()
@@ -150,7 +166,7 @@ def plot_top_view(
             im = _draw_panel(ax, image, terrain, cmap, label, vmin, vmax)
             fig.colorbar(im, ax=ax, shrink=0.85, pad=0.01, label=label)
             if plan is not None:
-                _draw_plan(ax, plan, colours, numbers)
+                _draw_plan(ax, plan, colours, numbers, max_polygons)
             if trajectory is not None:
                 ax.plot(
                     trajectory.com[:, 0], trajectory.com[:, 1], color="#00BFFF", lw=1.3, zorder=4
