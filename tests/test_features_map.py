@@ -111,6 +111,7 @@ def test_stair_edge_is_seen_by_step_templates():
         ({"spec": PatchSpec(size=9)}, ConfigError, "size"),
         ({"tile": 0}, ConfigError, "tile"),
         ({"dtype": np.int32}, ConfigError, "dtype"),
+        ({"dtype": "no-such-type"}, ConfigError, "dtype"),
         ({"workers": 0}, ConfigError, "workers"),
         ({"out": np.empty((2, 2, 2), np.float32)}, ConfigError, "out"),
     ],
