@@ -92,6 +92,9 @@ class TrajoptOptions:
         tolerance: Convergence tolerance of the solver (IPOPT ``tol``).
         constraint_tolerance: Acceptable constraint violation (IPOPT ``constr_viol_tol``).
         expand: Expand the MX graph to SX before solving (faster evaluations, slower build).
+        structured_derivatives: Give the solver Jacobian and Hessian assembled from one
+            differentiated knot (:mod:`hexopt.trajopt.derivatives`) instead of CasADi's AD of
+            the whole NLP (same values, set-up time independent of the number of knots).
         diagnose: After a failed solve, re-solve with the limits made elastic to name the limits
             that cannot be met (:mod:`hexopt.trajopt.diagnosis`).
         print_level: Solver verbosity (0 silent).
@@ -120,6 +123,7 @@ class TrajoptOptions:
     tolerance: float = 1e-6
     constraint_tolerance: float = 1e-7
     expand: bool = True
+    structured_derivatives: bool = True
     diagnose: bool = True
     print_level: int = 0
 
@@ -245,6 +249,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "tolerance": (int, float),
     "constraint_tolerance": (int, float),
     "expand": (bool,),
+    "structured_derivatives": (bool,),
     "diagnose": (bool,),
     "print_level": (int,),
 }

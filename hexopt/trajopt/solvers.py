@@ -62,7 +62,7 @@ def available_solvers() -> list[str]:
 def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict[str, Any]]:
     common: dict[str, Any] = {"expand": options.expand, "print_time": False}
     if options.solver == "ipopt":
-        return "ipopt", common | {
+        return "ipopt", common | (nlp.derivatives or {}) | {
             "ipopt": {
                 "print_level": options.print_level,
                 "max_iter": options.max_iter,

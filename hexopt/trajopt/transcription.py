@@ -37,6 +37,7 @@ from numpy.typing import NDArray
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt import blocks as blocks_
 from hexopt.trajopt.constraints import RowInfo
+from hexopt.trajopt.derivatives import structured_derivatives
 from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
@@ -59,6 +60,8 @@ class WalkingNLP:
         q_ref: ``[N, nq]`` chart references.
         cost_names: Names of the cost terms, in ``outputs`` order.
         stage_size: Variables per knot.
+        derivatives: ``grad_f``, ``jac_g``, ``hess_lag`` assembled per knot (or None: CasADi's
+            automatic derivatives of the whole NLP).
 
     """
 
@@ -74,6 +77,7 @@ class WalkingNLP:
     q_ref: NDArray[np.float64]
     cost_names: tuple[str, ...]
     stage_size: int
+    derivatives: dict[str, ca.Function] | None = None
 
     @property
     def equality(self) -> list[bool]:
@@ -146,6 +150,12 @@ def build_nlp(
     objective = ca.sum1(cost_vector)
 
     lbw, ubw, w0, var_rows = blocks_.variable_bounds(robot, schedule, guess, weight, options)
+    derivatives = None
+    if options.structured_derivatives:
+        duration = float(schedule.t[-1] - schedule.t[0])
+        derivatives = structured_derivatives(
+            knot_fn, interval_fn, P, PI, index, 1.0 / n, 1.0 / duration
+        )
     outputs = _outputs_function(robot, twin, w, W, guess, weight, cost_vector, options)
     return WalkingNLP(
         nlp={"x": w, "f": objective, "g": g},
@@ -160,6 +170,7 @@ def build_nlp(
         q_ref=guess.q,
         cost_names=COST_NAMES,
         stage_size=nw,
+        derivatives=derivatives,
     )
 
 
