@@ -88,33 +88,57 @@ def plot_costmap(cm: CostMap, path: str | Path, title: str | None = None) -> Pat
         plt.close(fig)
 
 
-def plot_costmap_comparison(
-    maps: Sequence[CostMap], path: str | Path, title: str = "foothold cost maps"
+def plot_costmap_grid(
+    rows: Sequence[Sequence[CostMap]], path: str | Path, title: str = "foothold cost maps"
 ) -> Path:
-    """Draw one terrain and the cost maps of several models in a row (Figure-9-like), atomically."""
+    """Draw, per row, a terrain and the cost maps of several models (Figure-9-like), atomically.
+
+    Args:
+        rows: One sequence of cost maps per terrain (all maps of a row share the terrain).
+        path: Output image.
+        title: Figure title.
+
+    Returns:
+        The path written.
+
+    """
     plt = _pyplot()
-    hm = maps[0].terrain
-    x0, x1, y0, y1 = hm.extent
-    n = len(maps) + 1
-    fig, axes = plt.subplots(1, n, figsize=(3.3 * n, 3.6), layout="constrained")
-    heights = axes[0].imshow(
-        hm.heights,
-        origin="lower",
-        extent=(x0, x1, y0, y1),
-        cmap=HEIGHT_CMAP,
-        interpolation="nearest",
+    n_cols = max(len(r) for r in rows) + 1
+    fig, axes = plt.subplots(
+        len(rows),
+        n_cols,
+        figsize=(3.2 * n_cols + 1.0, 3.1 * len(rows) + 0.6),
+        layout="constrained",
+        squeeze=False,
     )
-    axes[0].set(
-        xlabel="x [m]", ylabel="y [m]", title=hm.name.split("(")[0] or "terrain", aspect="equal"
-    )
-    fig.colorbar(heights, ax=axes[0], label="height [m]", shrink=0.8)
     image = None
-    for ax, cm in zip(axes[1:], maps):
-        image = _cost_image(ax, cm, cm.model_name)
-        ax.set_ylabel("")
+    for axes_row, maps in zip(axes, rows):
+        hm = maps[0].terrain
+        x0, x1, y0, y1 = hm.extent
+        heights = axes_row[0].imshow(
+            hm.heights,
+            origin="lower",
+            extent=(x0, x1, y0, y1),
+            cmap=HEIGHT_CMAP,
+            interpolation="nearest",
+        )
+        axes_row[0].set(
+            xlabel="x [m]",
+            ylabel="y [m]",
+            aspect="equal",
+            title=(hm.name or "terrain").split("(")[0],
+        )
+        fig.colorbar(heights, ax=axes_row[0], label="height [m]", shrink=0.8)
+        for ax, cm in zip(axes_row[1:], maps):
+            image = _cost_image(ax, cm, cm.model_name)
+            ax.set_ylabel("")
+        for ax in axes_row[len(maps) + 1 :]:
+            ax.axis("off")
     if image is not None:
-        fig.colorbar(image, ax=list(axes[1:]), label="cost (0 good, 1 bad)", shrink=0.8)
-    fig.suptitle(title, fontsize=10)
+        fig.colorbar(
+            image, ax=axes[:, 1:].ravel().tolist(), label="cost (0 good, 1 bad)", shrink=0.6
+        )
+    fig.suptitle(title, fontsize=11)
     try:
         return save_figure_atomic(fig, path, dpi=110)
     finally:

@@ -1,0 +1,161 @@
+"""Run the seed tables and write them: Markdown + CSV per table, Figure 9, and a JSON record.
+
+:func:`run_seed_tables` computes everything first and only then writes the files (each one
+atomically), so a failure leaves no partial set of outputs.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+from pathlib import Path
+from typing import Any
+
+from hexopt.io.atomic import ensure_output_dir, write_json_atomic, write_text_atomic
+from hexopt.learning.experiments import (
+    ExperimentConfig,
+    baselines,
+    config_dict,
+    make_split,
+    table1,
+    table2,
+)
+
+TABLE1_COLUMNS = (
+    ("features", "features"),
+    ("incoming", "incoming"),
+    ("n_train", "training patches"),
+    ("template_acc", "template acc."),
+    ("incoming_acc", "incoming acc."),
+    ("train_acc", "total training acc."),
+    ("test20", "test acc. (20)"),
+    ("test_large", "test acc. (large)"),
+    ("nonzero_weights", "non-zero w"),
+)
+TABLE2_COLUMNS = (
+    ("node_size", "node size"),
+    ("templates", "training templates"),
+    ("incoming", "+ incoming"),
+    ("n_train", "training patches"),
+    ("train_acc", "training acc."),
+    ("test20", "test acc. (20)"),
+    ("test_large", "test acc. (large)"),
+)
+
+
+def _cell(row: dict[str, Any], key: str) -> str:
+    if f"{key}_ci_low" in row:  # a test accuracy with its 95 % interval
+        return (
+            f"{100 * row[f'{key}_acc']:.1f} % [{100 * row[f'{key}_ci_low']:.0f}, "
+            f"{100 * row[f'{key}_ci_high']:.0f}]"
+        )
+    value = row[key]
+    if key.endswith("_acc"):
+        return f"{100 * value:.1f} %"
+    return str(value)
+
+
+def markdown_table(rows: list[dict[str, Any]], columns: tuple[tuple[str, str], ...]) -> str:
+    """Format ``rows`` as a Markdown table with the given ``(key, heading)`` columns."""
+    lines = [
+        "| " + " | ".join(h for _, h in columns) + " |",
+        "|" + "|".join("---:" for _ in columns) + "|",
+    ]
+    lines += ["| " + " | ".join(_cell(r, k) for k, _ in columns) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def csv_table(rows: list[dict[str, Any]]) -> str:
+    """Format ``rows`` as CSV with every field (accuracies as fractions, CI bounds apart)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def _notes(config: ExperimentConfig, base: dict[str, Any], seconds: float) -> str:
+    big, small = base["test_large"], base["test20"]
+    sets = [
+        f"{d['n']} patches ({100 * d['bad_fraction']:.0f} % bad, majority-class accuracy "
+        f"{100 * d['majority_acc']:.0f} %)"
+        for d in (small, big)
+    ]
+    return (
+        "\nProtocol: labels from the hexopt oracle (spherical foot r = 0.0254 m, μ = 0.9), not "
+        "from a human expert; training and test patches come from disjoint halves of each DEM "
+        "(no shared height), checked before every fit. Test accuracies show Wilson 95 % "
+        f"intervals in brackets. Seed {config.seed}; h = {config.h:g} m⁻², λ = {config.lam:g}; "
+        f"forests of {config.n_trees} trees, max_features = 1/3. Test sets: {sets[0]} and "
+        f"{sets[1]}. Computed in {seconds:.0f} s.\n"
+    )
+
+
+def run_seed_tables(
+    config: ExperimentConfig, out_dir: str | Path, progress: bool = True
+) -> dict[str, Any]:
+    """Compute Tables 1 and 2 and Figure 9, then write them to ``out_dir``.
+
+    Writes ``table1.md``, ``table1.csv``, ``table2.md``, ``table2.csv``, ``figure9.png``,
+    ``tables.md`` (both tables with the protocol notes) and ``seed_tables.json`` (Figure 9 only
+    with ``config.figure``).
+
+    Returns:
+        The JSON record (settings, baselines, rows, file names, time).
+
+    Raises:
+        OutputError: ``out_dir`` cannot be written.
+        HexoptError: a test patch leaked into training (never expected).
+
+    """
+    from hexopt.learning.costmap import compute_costmap
+    from hexopt.learning.model import oracle_model
+
+    start = time.perf_counter()
+    split = make_split(config)
+    rows1, l1_models = table1(split, config)
+    rows2, forests = table2(split, config, progress)
+    base = baselines(split)
+    figure_models = [oracle_model()] if config.figure else []
+    bank = config.banks[-1]
+    if config.figure and (bank, max(config.incoming)) in l1_models:
+        figure_models.append(l1_models[(bank, max(config.incoming))])
+    key = (bank, config.node_sizes[0], config.forest_incoming)
+    if config.figure and key in forests:
+        figure_models.append(forests[key])
+    heightmaps = split.heightmaps.values() if figure_models else []
+    maps = [[compute_costmap(hm, m) for m in figure_models] for hm in heightmaps]
+    seconds = time.perf_counter() - start
+
+    folder = ensure_output_dir(out_dir)
+    md1 = markdown_table(rows1, TABLE1_COLUMNS)
+    md2 = markdown_table(rows2, TABLE2_COLUMNS)
+    notes = _notes(config, base, seconds)
+    from hexopt.learning.plot import plot_costmap_grid
+
+    files = ["table1.md", "table1.csv", "table2.md", "table2.csv", "tables.md"]
+    if maps:
+        title = "Figure 9 (like the report's): foothold cost; models trained on the other half"
+        plot_costmap_grid(maps, folder / "figure9.png", title)
+        files.append("figure9.png")
+    write_text_atomic(folder / "table1.md", md1)
+    write_text_atomic(folder / "table1.csv", csv_table(rows1))
+    write_text_atomic(folder / "table2.md", md2)
+    write_text_atomic(folder / "table2.csv", csv_table(rows2))
+    tables = (
+        "# Seed tables\n\n## Table 1: L1-LR (h = "
+        f"{config.h:g}, λ = {config.lam:g})\n\n{md1}\n## Table 2: random forest\n\n{md2}{notes}"
+    )
+    write_text_atomic(folder / "tables.md", tables)
+    record = {
+        "config": config_dict(config),
+        "baselines": base,
+        "table1": rows1,
+        "table2": rows2,
+        "seconds": seconds,
+        "files": sorted(files),
+    }
+    write_json_atomic(folder / "seed_tables.json", record)
+    record["markdown"] = tables
+    return record
