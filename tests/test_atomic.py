@@ -28,3 +28,15 @@ def test_missing_folder_is_an_output_error(tmp_path):
     """Writing into a folder that does not exist is a clear hexopt error."""
     with pytest.raises(OutputError):
         write_json_atomic(tmp_path / "nope" / "a.json", {})
+
+
+def test_written_files_get_the_usual_permissions(tmp_path):
+    """Atomic writes give the mode a plain open() would (not mkstemp's private 0600)."""
+    import os
+
+    umask = os.umask(0o022)
+    try:
+        path = write_json_atomic(tmp_path / "a.json", {})
+    finally:
+        os.umask(umask)
+    assert path.stat().st_mode & 0o777 == 0o644
