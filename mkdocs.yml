@@ -3,6 +3,10 @@ site_description: Whole-body trajectories for legged robots on rough terrain
 docs_dir: docs
 site_dir: site
 strict: true
+hooks:
+  - docs/_hooks/option_tables.py
+exclude_docs: |
+  _hooks/
 theme:
   name: readthedocs
   navigation_depth: 3
@@ -15,6 +19,8 @@ markdown_extensions:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - Tutorials:
+      - 1. Train a foothold cost model: tutorials/01-foothold-cost-model.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md

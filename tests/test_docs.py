@@ -6,6 +6,7 @@ import dataclasses
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,10 +30,12 @@ def config() -> dict:
     return yaml.safe_load((REPO_ROOT / "mkdocs.yml").read_text())
 
 
-def test_mkdocs_builds_strict_without_warnings(tmp_path):
-    """`mkdocs build --strict` succeeds and prints no warning."""
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    """The site built by `mkdocs build --strict` (which fails on any warning)."""
+    out = tmp_path_factory.mktemp("site")
     result = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(out)],
         cwd=REPO_ROOT,
         capture_output=True,
         text=True,
@@ -40,7 +43,15 @@ def test_mkdocs_builds_strict_without_warnings(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     assert "WARNING" not in result.stderr, result.stderr
-    assert (tmp_path / "site" / "index.html").is_file()
+    return out
+
+
+def test_mkdocs_builds_strict_without_warnings(site):
+    """`mkdocs build --strict` succeeds, prints no warning, and fills every table marker."""
+    assert (site / "index.html").is_file()
+    html = (site / "reference" / "problem-file" / "index.html").read_text()
+    assert "hexopt-table" not in html
+    assert not (site / "_hooks").exists()
 
 
 def test_every_page_is_in_the_nav(config):
@@ -54,7 +65,14 @@ def documented_keys(page: str) -> set[str]:
     return set(re.findall(r"`([a-z_][a-z0-9_.]*)`", (DOCS / "reference" / page).read_text()))
 
 
-def test_problem_reference_lists_every_key():
+def built_text(site: Path, page: str) -> str:
+    """The text of a built page, tags stripped, code spans kept as `name`."""
+    html = (site / "reference" / page / "index.html").read_text()
+    html = re.sub(r"<code>(.*?)</code>", r"`\1`", html)
+    return re.sub(r"<[^>]+>", " ", html)
+
+
+def test_problem_reference_lists_every_key(site):
     """Every section, option field, cost weight and terrain generator parameter is documented."""
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.gait.options import GaitOptions
@@ -63,8 +81,8 @@ def test_problem_reference_lists_every_key():
     from hexopt.terrain.registry import FILE_KEYS
     from hexopt.trajopt.options import CostWeights, TrajoptOptions
 
-    text = (DOCS / "reference" / "problem-file.md").read_text()
-    keys = documented_keys("problem-file.md")
+    text = built_text(site, "problem-file").replace("&quot;", '"')
+    keys = set(re.findall(r"`([a-z_][a-z0-9_.]*)`", text))
     for section in SECTIONS:
         assert f"[{section}]" in text, section
     expected = (

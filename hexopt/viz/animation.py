@@ -17,7 +17,7 @@ from hexopt.io.atomic import write_atomic
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.viz.data import TrajectoryData
 from hexopt.viz.skeleton import SkeletonModel
-from hexopt.viz.style import new_figure, paper_style
+from hexopt.viz.style import land_colormap, new_figure, paper_style
 
 
 def frame_times(t: NDArray[np.float64], fps: float, max_frames: int) -> NDArray[np.float64]:
@@ -140,13 +140,13 @@ def render_animation(
                 gx,
                 gy,
                 gz,
-                cmap="terrain",
+                cmap=land_colormap(),
                 linewidth=0,
                 antialiased=False,
                 alpha=0.85,
                 zorder=1,
                 axlim_clip=True,
-                vmin=float(terrain.heights.min()) - 0.05,
+                vmin=float(terrain.heights.min()),
                 vmax=float(terrain.heights.max()) + 0.05,
             )
         writer = PillowWriter(fps=fps)

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import matplotlib as mpl
+import numpy as np
 from matplotlib.figure import Figure
 
 from hexopt.io.atomic import save_figure_atomic
@@ -42,6 +43,14 @@ JOINT_COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9
 
 #: Colour of the swing shading on time plots.
 SWING_SHADE = "#999999"
+
+
+def land_colormap() -> Any:
+    """Matplotlib's ``terrain`` colour map without its sea blues: green (low) to white (high)."""
+    from matplotlib.colors import LinearSegmentedColormap
+
+    base = mpl.colormaps["terrain"]
+    return LinearSegmentedColormap.from_list("hexopt_land", base(np.linspace(0.25, 1.0, 256)))
 
 
 def leg_colours(n: int) -> list[Any]:

@@ -16,7 +16,7 @@ from scipy.spatial import ConvexHull, QhullError
 from hexopt.footsteps.plan import FootstepPlan
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.viz.data import TrajectoryData
-from hexopt.viz.style import leg_colours, new_figure, paper_style, save_figure
+from hexopt.viz.style import land_colormap, leg_colours, new_figure, paper_style, save_figure
 
 
 def support_polygon(points: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -91,7 +91,7 @@ def _draw_panel(
     ax: Axes,
     image: NDArray[np.float64],
     terrain: HeightMap,
-    cmap: str,
+    cmap: Any,
     label: str,
     vmin: float | None,
     vmax: float | None,
@@ -157,7 +157,7 @@ def plot_top_view(
         axes = fig.subplots(rows, cols, squeeze=False).ravel()
         heights_cm = (terrain.heights - terrain.heights.min()) * 100
         top = max(float(heights_cm.max()), 1.0)
-        layers = [(heights_cm, "terrain", "terrain height [cm]", -0.25 * top, top)]
+        layers = [(heights_cm, land_colormap(), "terrain height [cm]", 0.0, top)]
         if costmap is not None:
             layers.append((np.asarray(costmap, dtype=float), "magma_r", "foothold cost", 0.0, 1.0))
         legs = plan.leg_names if plan is not None else ()
