@@ -14,27 +14,24 @@ pitch, 0)``, and the QP
         |δ| \le δ_{max}
 
 centres the feet in their workspaces, the centre of mass ``c`` over the support polygons of
-this phase and the next (both with margin ``m``), levels the body to the plane fitted through
-the footholds (``roll*``, ``pitch*``) at the nominal height above it (``z*``). The refined pose
-is accepted only if every foot is reachable (exactly, through the reach map, with the full
-rotation) and both margins hold; otherwise ``δ`` is halved, down to the search pose itself,
-which satisfied everything already.
+this phase and the next (``c*``: the mean of their stance feet; both with margin ``m``),
+levels the body to the plane fitted through the footholds (``roll*``, ``pitch*``) at the
+nominal height above it (``z*``). The refined pose is accepted only if every foot is
+reachable (exactly, through the reach map, with the full rotation) and both margins hold;
+otherwise ``δ`` is halved, down to the search pose itself, which satisfied everything.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from hexopt.footsteps.support import (
-    polygon_centroid,
-    stability_margins,
-    support_halfplanes,
-)
+from hexopt.footsteps.support import support_halfplanes
 from hexopt.footsteps.walker import LegGeometry
 
 #: Trust region of the linearisation: |dx|, |dy|, |dz| [m] and |roll|, |pitch| [rad].
@@ -94,7 +91,11 @@ def com_xy(geom: LegGeometry, position: NDArray[np.float64], yaw: float) -> NDAr
 def terrain_attitude(feet: NDArray[np.float64], yaw: float) -> tuple[float, float, float, float]:
     """Fit ``z = a x + b y + c`` through the feet; return ``(roll*, pitch*, a, b)`` for ``yaw``."""
     design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
-    (a, b, _), *_ = np.linalg.lstsq(design, feet[:, 2], rcond=None)
+    normal = design.T @ design
+    if abs(np.linalg.det(normal)) < 1e-12:  # feet on a line: no plane, keep level
+        a = b = 0.0
+    else:
+        a, b, _ = np.linalg.solve(normal, design.T @ feet[:, 2])
     slope_x = a * np.cos(yaw) + b * np.sin(yaw)
     slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
     return float(np.arctan(slope_y)), float(-np.arctan(slope_x)), float(a), float(b)
@@ -142,7 +143,7 @@ def refine_body_pose(
     plane_z += b * (position[1] - feet[:, 1].mean())
     z_target = plane_z + geom.body_height
     com0 = com_xy(geom, position, yaw)
-    centre = 0.5 * (polygon_centroid(feet, stance_now) + polygon_centroid(feet, stance_next))
+    centre = 0.5 * (feet[stance_now, :2].mean(axis=0) + feet[stance_next, :2].mean(axis=0))
     # Quadratic cost 0.5 δᵀ P δ + qᵀ δ, from sums of weighted squared residuals J δ - e.
     rows, targets, weights = [], [], []
     for k in range(n):
@@ -158,23 +159,13 @@ def refine_body_pose(
     J, e, w = np.vstack(rows), np.concatenate(targets), np.concatenate(weights)
     P = 2.0 * J.T @ (w[:, None] * J)
     q = -2.0 * J.T @ (w * e)
-    cons, upper = [], []
-    for stance in (stance_now, stance_next):
-        A, bvec = support_halfplanes(feet, stance)
-        cons.append(A @ sel)
-        upper.append(bvec - margin - A @ com0)
+    planes = [support_halfplanes(feet[stance]) for stance in (stance_now, stance_next)]
+    A_xy = np.vstack([A for A, _ in planes])
+    upper = np.concatenate([b - margin - A @ com0 for A, b in planes])
     bound = DELTA_MAX.copy()
     if fix_xy:
         bound[:2] = 0.0
-    A_all = np.vstack([*cons, np.eye(5)])
-    u_all = np.concatenate([*upper, bound])
-    l_all = np.concatenate([np.full(len(u_all) - 5, -np.inf), -bound])
-    solver = osqp.OSQP()
-    solver.setup(
-        sp.csc_matrix(np.triu(P)), q, sp.csc_matrix(A_all), l_all, u_all,
-        verbose=False, eps_abs=1e-7, eps_rel=1e-7, polishing=False,
-    )  # fmt: skip
-    result = solver.solve(raise_error=False)
+    result = _workspace(len(upper)).solve(P, q, A_xy, upper, bound)
     status = str(result.info.status)
     delta = np.asarray(result.x, dtype=float) if status == "solved" else np.zeros(5)
     if not np.all(np.isfinite(delta)):
@@ -183,26 +174,83 @@ def refine_body_pose(
         d = delta * scale
         pos = position + d[:3]
         rpy = np.array([d[3], d[4], yaw])
-        ok, worst = _feasible(geom, feet, stance_now, stance_next, pos, rpy, margin)
+        ok, worst = _feasible(geom, feet, planes, pos, rpy, margin)
         if ok or scale == 0.0:
             return RefinedPose(pos, rpy, status, scale, worst)
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+class _Workspace:
+    """One OSQP problem of fixed sparsity, updated in place for every body QP.
+
+    Constraint rows: up to ``rows`` support half-planes on ``(dx, dy)`` (padded with inactive
+    rows), then the five bounds ``|δ| <= δ_max``. Setting OSQP up once and only updating its
+    numbers makes each body QP cost tens of microseconds instead of a full setup.
+    """
+
+    def __init__(self, rows: int) -> None:
+        self.rows = rows
+        # Column-major pattern of A: columns 0 and 1 dense in the half-plane rows + their
+        # bound row; columns 2..4 only their bound row.
+        indices = np.concatenate(
+            [np.r_[np.arange(rows), rows], np.r_[np.arange(rows), rows + 1]]
+            + [np.array([rows + j]) for j in range(2, 5)]
+        )
+        indptr = np.array([0, rows + 1, 2 * rows + 2, 2 * rows + 3, 2 * rows + 4, 2 * rows + 5])
+        self._A = sp.csc_matrix((np.ones(len(indices)), indices, indptr), shape=(rows + 5, 5))
+        self._P = sp.csc_matrix(np.triu(np.ones((5, 5))))
+        self._solver = osqp.OSQP()
+        self._solver.setup(
+            self._P, np.zeros(5), self._A, np.full(rows + 5, -np.inf), np.full(rows + 5, np.inf),
+            verbose=False, eps_abs=1e-7, eps_rel=1e-7, polishing=False, warm_starting=False,
+        )  # fmt: skip
+
+    def solve(
+        self,
+        P: NDArray[np.float64],
+        q: NDArray[np.float64],
+        A_xy: NDArray[np.float64],
+        upper: NDArray[np.float64],
+        bound: NDArray[np.float64],
+    ) -> Any:
+        """Solve with cost ``0.5 δᵀPδ + qᵀδ``, ``A_xy δ[:2] <= upper``, ``|δ| <= bound``."""
+        m = len(upper)
+        col0 = np.zeros(self.rows)
+        col1 = np.zeros(self.rows)
+        col0[:m], col1[:m] = A_xy[:, 0], A_xy[:, 1]
+        Ax = np.concatenate([col0, [1.0], col1, [1.0], [1.0, 1.0, 1.0]])
+        u = np.full(self.rows + 5, np.inf)
+        u[:m] = upper
+        u[self.rows :] = bound
+        lo = np.full(self.rows + 5, -np.inf)
+        lo[self.rows :] = -bound
+        cols, rows = np.tril_indices(5)  # (row, col) of the upper triangle, column by column
+        Px = P[rows, cols]
+        self._solver.update(Px=Px, q=q, Ax=Ax, l=lo, u=u)
+        return self._solver.solve(raise_error=False)
+
+
+_WORKSPACES: dict[int, _Workspace] = {}
+
+
+def _workspace(rows: int) -> _Workspace:
+    size = max(16, 1 << (rows - 1).bit_length())
+    if size not in _WORKSPACES:
+        _WORKSPACES[size] = _Workspace(size)
+    return _WORKSPACES[size]
+
+
 def _feasible(
     geom: LegGeometry,
     feet: NDArray[np.float64],
-    stance_now: NDArray[np.bool_],
-    stance_next: NDArray[np.bool_],
+    planes: list[tuple[NDArray[np.float64], NDArray[np.float64]]],
     position: NDArray[np.float64],
     rpy: NDArray[np.float64],
     margin: float,
 ) -> tuple[bool, float]:
+    """Check the exact reach of every foot and the margin in both support polygons."""
     local = feet_in_base(feet, position, rpy)
     reach_ok = bool(geom.reach.contains(np.arange(geom.n_legs), local).all())
     com = com_xy(geom, position, float(rpy[2]))
-    margins = stability_margins(
-        np.stack([feet, feet]), np.stack([stance_now, stance_next]), np.stack([com, com])
-    )
-    worst = float(margins.min())
+    worst = min(float(np.min(b - A @ com)) for A, b in planes)  # = the stability margin
     return reach_ok and worst >= margin - 1e-9, worst

@@ -51,6 +51,9 @@ from hexopt.footsteps.walker import REACH_HALF_EXTENT, LegGeometry
 from hexopt.gait.schedule import Gait
 from hexopt.terrain.heightmap import HeightMap
 
+#: Foothold combinations per body pose checked for spacing and stability (the cheapest ones).
+COMBOS_PER_POSE = 16
+
 REASONS = (
     "stance foot out of reach",
     "no reachable foothold for a swing leg",
@@ -256,15 +259,27 @@ class FootstepSearch:
         c, s = np.cos(body[:, 3]), np.sin(body[:, 3])
         return body[:, :2] + np.stack([c * off[0] - s * off[1], s * off[0] + c * off[1]], -1)
 
-    def _window(
+    def _windows(
         self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64]
     ) -> NDArray[np.int64]:
-        """Candidates within a stride of a swing foot and near its nominal foothold."""
+        """Per swing leg, candidates within a stride of its foot and near its nominal foothold.
+
+        Args:
+            old_xy: ``[B, L, 2]`` the swing feet before the step, per pose.
+            nominal_xy: ``[B, L, 2]`` their nominal footholds at each pose.
+
+        Returns:
+            ``[L, C]`` candidate indices, padded with -1.
+        """
         r = self.stride
-        lo = np.maximum(old_xy - r, nominal_xy.min(axis=0) - self.window)
-        hi = np.minimum(old_xy + r, nominal_xy.max(axis=0) + self.window)
+        lo = np.maximum(old_xy.min(axis=0) - r, nominal_xy.min(axis=0) - self.window)
+        hi = np.minimum(old_xy.max(axis=0) + r, nominal_xy.max(axis=0) + self.window)
         found = [self.cands.window(a[0], b[0], a[1], b[1]) for a, b in zip(lo, hi)]
-        return np.unique(np.concatenate(found)) if found else np.zeros(0, np.int64)
+        width = max((len(f) for f in found), default=0)
+        out = np.full((len(found), width), -1, dtype=np.int64)
+        for k, f in enumerate(found):
+            out[k, : len(f)] = f
+        return out
 
     def _body_z(self, feet: NDArray[np.float64]) -> float:
         """Body height [m]: nominal above the mean of the mean and the lowest foot height.
@@ -305,53 +320,73 @@ class FootstepSearch:
             heading = goal.yaw
         dyaw = float(np.clip(_wrap(heading - yaw), -self.opt.max_turn, self.opt.max_turn))
         yaws = [yaw] if abs(dyaw) < 1e-3 else [yaw, yaw + dyaw]
-        poses = [
-            (*(pos + a * u + lat * v), 0.0, y_, abs(lat) / self.dmax)
-            for a, lat, y_ in product(advances, laterals, yaws)
-            if a > 0 or lat != 0 or y_ != yaw
-        ]
-        lattice = np.array(poses, dtype=float).reshape(-1, 5)
-        return lattice[:, :4].copy(), lattice[:, 4].copy()
+        A, Lt, Y = np.meshgrid(advances, laterals, yaws, indexing="ij")
+        A, Lt, Y = A.ravel(), Lt.ravel(), Y.ravel()
+        moves = (A > 0) | (Lt != 0) | (Y != yaw)
+        A, Lt, Y = A[moves], Lt[moves], Y[moves]
+        body = np.column_stack(
+            [pos[0] + A * u[0] + Lt * v[0], pos[1] + A * u[1] + Lt * v[1], np.zeros(len(A)), Y]
+        )
+        return body, np.abs(Lt) / self.dmax
 
-    def expand(self, node: SearchNode, goal: Goal, stats: SearchStats) -> list[SearchNode]:
-        """Children of ``node`` after the next phase, best first (at most ``beam_width``)."""
+    def expand(
+        self, beam: list[SearchNode], goal: Goal, stats: SearchStats, limit: int
+    ) -> list[SearchNode]:
+        """Children of the nodes of ``beam`` (all at the same phase), best first.
+
+        All poses of all nodes are evaluated in one vectorised pass; at most ``limit`` children
+        (the lowest ranking values) are returned, duplicates included (see :meth:`_layer`).
+        """
         opt, geom, gait = self.opt, self.geom, self.gait
-        stats.nodes_expanded += 1
-        swing = gait.swing_mask(node.phase)
-        stance_next = ~gait.swing_mask(node.phase + 1)
+        stats.nodes_expanded += len(beam)
+        phase = beam[0].phase
+        swing = gait.swing_mask(phase)
+        stance_next = ~gait.swing_mask(phase + 1)
         S = np.flatnonzero(swing)
         T = np.flatnonzero(~swing)
-        body, lateral = self._body_lattice(node, goal)
-        if len(body) == 0 or len(S) == 0:
-            return self._all_stance_children(node, body, lateral, goal, stats) if len(body) else []
+        if len(S) == 0:
+            children = [c for n in beam for c in self._all_stance_children(n, goal, stats)]
+            return sorted(children, key=lambda c: c.f)[:limit]
+        lattices = [self._body_lattice(node, goal) for node in beam]
+        parent = np.concatenate([np.full(len(b), k) for k, (b, _) in enumerate(lattices)])
+        if len(parent) == 0:
+            return []
+        body = np.concatenate([b for b, _ in lattices])
+        lateral = np.concatenate([lat for _, lat in lattices])
+        for k, node in enumerate(beam):
+            body[parent == k, 2] = self._body_z(node.feet)
+        feet0 = np.stack([n.feet for n in beam])[parent]  # [B, n, 3]
+        cost0 = np.stack([n.feet_cost for n in beam])[parent]
         B, L = len(body), len(S)
         nominal_xy = body[:, None, :2] + np.einsum(
             "bij,lj->bli", _rot(body[:, 3]), geom.nominal_feet[S, :2]
         )
-        body[:, 2] = self._body_z(node.feet)
         # Stance feet must stay reachable.
-        stance_local = self._local(np.broadcast_to(node.feet[T], (B, len(T), 3)), body)
-        stance_ok = geom.reach.contains(T[None, :], stance_local).all(axis=1)
+        stance_ok = geom.reach.contains(T[None, :], self._local(feet0[:, T], body)).all(axis=1)
         stats.last_layer[REASONS[0]] += int((~stance_ok).sum())
         # Candidate footholds of each swing leg at each pose.
-        idx = self._window(node.feet[S, :2], nominal_xy)
-        if len(idx) == 0 or not stance_ok.any():
+        old = feet0[:, S]  # [B, L, 3]
+        idx = self._windows(old[..., :2], nominal_xy)  # [L, C]
+        if idx.shape[1] == 0 or not stance_ok.any():
             stats.last_layer[REASONS[1]] += int(stance_ok.sum())
             return []
-        pts, pcost = self.cands.points[idx], self.cands.cost[idx]
-        local = self._local(np.broadcast_to(pts, (B, len(idx), 3)), body)  # [B, C, 3]
-        local = np.broadcast_to(local[:, None], (B, L, len(idx), 3))
-        ok = geom.reach.contains(S[None, :, None], local)
-        ok &= np.abs(pts[None, None, :, 2] - node.feet[S][None, :, None, 2]) <= opt.max_step_height
-        old = node.feet[S]
-        step = (pts[None, :, 0] - old[:, None, 0]) ** 2 + (pts[None, :, 1] - old[:, None, 1]) ** 2
-        ok &= (step <= self.stride**2)[None]
+        pts = self.cands.points[idx]  # [L, C, 3]
+        pcost = np.where(idx >= 0, self.cands.cost[idx], np.inf)  # [L, C]
+        d = pts[None] - body[:, None, None, :3]  # [B, L, C, 3]
+        c, sn = np.cos(body[:, 3])[:, None, None], np.sin(body[:, 3])[:, None, None]
+        local = np.stack(
+            [c * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + c * d[..., 1], d[..., 2]], -1
+        )
+        ok = geom.reach.contains(S[None, :, None], local) & (idx >= 0)[None]
+        ok &= np.abs(pts[None, ..., 2] - old[:, :, None, 2]) <= opt.max_step_height
+        step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
+        step += (pts[None, ..., 1] - old[:, :, None, 1]) ** 2
+        ok &= step <= self.stride**2
         ok &= local[..., 1] * geom.side[S][None, :, None] >= 0.5 * opt.min_foot_distance
         nom = geom.nominal_feet[S]
-        dev = (local[..., 0] - nom[None, :, None, 0]) ** 2 + (
-            local[..., 1] - nom[None, :, None, 1]
-        ) ** 2
-        score = opt.w_foothold * pcost[None, None, :] + opt.w_nominal * dev / (self.stride / 2) ** 2
+        dev = (local[..., 0] - nom[None, :, None, 0]) ** 2
+        dev += (local[..., 1] - nom[None, :, None, 1]) ** 2
+        score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score = np.where(ok, score, np.inf)
         top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
         K = top.shape[2]
@@ -360,33 +395,34 @@ class FootstepSearch:
         combos = np.array(list(product(range(K), repeat=L)), dtype=np.int64)  # [M, L]
         chosen = top[:, np.arange(L)[None, :], combos]  # [B, M, L]
         csum = top_score[:, np.arange(L)[None, :], combos].sum(-1)  # [B, M]
-        alive = np.isfinite(csum) & stance_ok[:, None]
-        bi, mi = np.nonzero(alive)
+        if csum.shape[1] > COMBOS_PER_POSE:  # check only the cheapest combinations per pose
+            part = np.argpartition(csum, COMBOS_PER_POSE - 1, axis=1)[:, :COMBOS_PER_POSE]
+            chosen = np.take_along_axis(chosen, part[..., None], axis=1)
+            csum = np.take_along_axis(csum, part, axis=1)
+        bi, mi = np.nonzero(np.isfinite(csum) & stance_ok[:, None])
         if len(bi) == 0:
             return []
-        feet = np.repeat(node.feet[None], len(bi), axis=0)
-        feet[:, S] = pts[chosen[bi, mi]]
-        costs = np.repeat(node.feet_cost[None], len(bi), axis=0)
-        costs[:, S] = pcost[chosen[bi, mi]]
+        feet = feet0[bi].copy()
+        picked = chosen[bi, mi]  # [N, L] column indices into each leg's window
+        legs = np.arange(L)[None, :]
+        feet[:, S] = pts[legs, picked]
+        costs = cost0[bi].copy()
+        costs[:, S] = pcost[legs, picked]
         # Spacing and crossing.
         i, j = self.iu
         spacing = np.sqrt(
             (feet[:, i, 0] - feet[:, j, 0]) ** 2 + (feet[:, i, 1] - feet[:, j, 1]) ** 2
         ).min(axis=1)
-        flocal = self._local(feet, body[bi])
-        order_ok = (
-            (flocal[:, self.front, 0] - flocal[:, self.back, 0] >= 0.5 * opt.min_foot_distance).all(
-                1
-            )
-            if len(self.front)
-            else np.ones(len(bi), bool)
-        )
-        geo_ok = (spacing >= opt.min_foot_distance) & order_ok
+        geo_ok = spacing >= opt.min_foot_distance
+        if len(self.front):
+            flocal = self._local(feet, body[bi])
+            gap = flocal[:, self.front, 0] - flocal[:, self.back, 0]
+            geo_ok &= (gap >= 0.5 * opt.min_foot_distance).all(axis=1)
         geo_any = np.bincount(bi, weights=geo_ok, minlength=B) > 0
         stats.last_layer[REASONS[2]] += int((stance_ok & ~no_foot & ~geo_any).sum())
         # Static stability now (stance feet of this phase) and next (with the new footholds).
         com = self._com(body)
-        m_now = stability_margins(np.broadcast_to(node.feet[T], (B, len(T), 3)), True, com)
+        m_now = stability_margins(feet0[:, T], True, com)
         m_next = stability_margins(feet[:, stance_next], True, com[bi])
         margin = np.minimum(m_now[bi], m_next)
         stable = margin >= opt.stability_margin
@@ -396,32 +432,34 @@ class FootstepSearch:
         if len(keep) == 0:
             return []
         sm = opt.stability_margin
-        dist = np.hypot(goal.x - body[bi[keep], 0], goal.y - body[bi[keep], 1])
+        kb = bi[keep]
+        dist = np.hypot(goal.x - body[kb, 0], goal.y - body[kb, 1])
+        parents = [beam[k] for k in parent[kb]]
         g = (
-            node.g
+            np.array([n.g for n in beam])[parent[kb]]
             + opt.w_phase
-            + csum[bi[keep], mi[keep]]
+            + csum[kb, mi[keep]]
             + opt.w_stability * np.maximum(0.0, 2 * sm - margin[keep]) / sm
-            + opt.w_turn * np.abs(_wrap(body[bi[keep], 3] - node.body[3]))
-            + opt.w_lateral * lateral[bi[keep]]
+            + opt.w_turn
+            * np.abs(_wrap(body[kb, 3] - np.array([n.body[3] for n in beam])[parent[kb]]))
+            + opt.w_lateral * lateral[kb]
         )
         f = g + self._heuristic(dist, goal)
         stats.children_generated += len(keep)
-        best = keep[np.argsort(f, kind="stable")[: opt.beam_width]]
-        order = np.argsort(f, kind="stable")[: opt.beam_width]
+        order = np.argsort(f, kind="stable")[:limit]
         return [
             SearchNode(
-                node.phase + 1,
-                feet[j],
-                costs[j],
-                body[bi[j]].copy(),
+                phase + 1,
+                feet[keep[o]],
+                costs[keep[o]],
+                body[kb[o]].copy(),
                 float(g[o]),
                 float(f[o]),
-                float(margin[j]),
+                float(margin[keep[o]]),
                 float(dist[o]),
-                node,
+                parents[o],
             )  # fmt: skip
-            for j, o in zip(best, order)
+            for o in order
         ]
 
     @staticmethod
@@ -442,14 +480,12 @@ class FootstepSearch:
         return top, np.take_along_axis(score, top, axis=2)
 
     def _all_stance_children(
-        self,
-        node: SearchNode,
-        body: NDArray[np.float64],
-        lateral: NDArray[np.float64],
-        goal: Goal,
-        stats: SearchStats,
+        self, node: SearchNode, goal: Goal, stats: SearchStats
     ) -> list[SearchNode]:
         """Children of a phase with every foot down: only the body moves."""
+        body, lateral = self._body_lattice(node, goal)
+        if len(body) == 0:
+            return []
         body[:, 2] = self._body_z(node.feet)
         local = self._local(np.broadcast_to(node.feet, (len(body), *node.feet.shape)), body)
         ok = self.geom.reach.contains(self.legs[None], local).all(axis=1)
@@ -582,18 +618,19 @@ class FootstepSearch:
         backtracking never explores a state twice.
         """
         stats.last_layer = dict.fromkeys(REASONS, 0)
+        wanted = self.opt.beam_width * (1 + self.opt.reserve)
         children: dict[tuple[Any, ...], SearchNode] = {}
-        for parent in beam:
-            for child in self.expand(parent, goal, stats):
-                key = (
-                    *np.round(child.body[[0, 1]] / 0.005).astype(int),
-                    int(np.round(child.body[3] / 0.01)),
-                    *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
-                )
-                if key in seen and key not in children:
-                    continue
-                if key not in children or child.f < children[key].f:
-                    children[key] = child
+        for child in self.expand(beam, goal, stats, limit=4 * wanted):  # best first
+            key = (
+                *np.round(child.body[[0, 1]] / 0.005).astype(int),
+                int(np.round(child.body[3] / 0.01)),
+                *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
+            )
+            if key in seen or key in children:
+                continue
+            children[key] = child
+            if len(children) >= wanted:
+                break
         seen.update(children)
         for key, count in stats.last_layer.items():
             stats.rejections[key] += count

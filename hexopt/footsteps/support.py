@@ -17,6 +17,7 @@ built one by one.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from itertools import combinations
 
 import numpy as np
@@ -26,9 +27,16 @@ from scipy.spatial import ConvexHull, QhullError
 _EPS = 1e-12
 
 
-def _pairs(n: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+@lru_cache(maxsize=16)
+def _pairs(n: int) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]]:
+    """Index pairs ``(i, j)``, ``i < j``, of ``n`` feet and ``[P, n]`` "another foot" masks."""
     pairs = np.array(list(combinations(range(n), 2)), dtype=np.int64).reshape(-1, 2)
-    return pairs[:, 0], pairs[:, 1]
+    others = np.ones((len(pairs), n), dtype=bool)
+    others[np.arange(len(pairs)), pairs[:, 0]] = False
+    others[np.arange(len(pairs)), pairs[:, 1]] = False
+    for array in (pairs, others):
+        array.setflags(write=False)
+    return pairs[:, 0], pairs[:, 1], others
 
 
 def _edge_normals(
@@ -41,23 +49,21 @@ def _edge_normals(
         edge with the polygon on the side its normal points to), ``inward_neg [B, P]``.
 
     """
-    n = feet.shape[1]
-    i, j = _pairs(n)
-    a, b = feet[:, i], feet[:, j]
-    d = b - a
-    length = np.linalg.norm(d, axis=-1, keepdims=True)
-    normals = np.stack([-d[..., 1], d[..., 0]], axis=-1) / np.maximum(length, _EPS)
+    i, j, others = _pairs(feet.shape[1])
+    a = feet[:, i]
+    dx, dy = feet[:, j, 0] - a[..., 0], feet[:, j, 1] - a[..., 1]
+    length = np.sqrt(dx * dx + dy * dy)
+    inv = 1.0 / np.maximum(length, _EPS)
+    nx, ny = -dy * inv, dx * inv
     # side[b, p, k] = n_p · (foot_k - a_p)
-    side = np.einsum("bpc,bpkc->bpk", normals, feet[:, None, :, :] - a[:, :, None, :])
-    tol = 1e-9 * np.maximum(1.0, np.abs(feet).max(axis=(1, 2)))[:, None, None]
-    other = np.repeat(stance[:, None, :], len(i), axis=1)
-    pair_idx = np.arange(len(i))
-    other[:, pair_idx, i] = False
-    other[:, pair_idx, j] = False
-    used = stance[:, i] & stance[:, j] & (length[..., 0] > _EPS)
-    pos = used & np.all((side >= -tol) | ~other, axis=-1)
-    neg = used & np.all((side <= tol) | ~other, axis=-1)
-    return normals, a, pos, neg
+    side = nx[..., None] * (feet[:, None, :, 0] - a[..., 0, None])
+    side += ny[..., None] * (feet[:, None, :, 1] - a[..., 1, None])
+    tol = 1e-9 * max(1.0, float(np.abs(feet).max()))
+    other = stance[:, None, :] & others[None]
+    used = stance[:, i] & stance[:, j] & (length > _EPS)
+    pos = used & ~((side < -tol) & other).any(axis=-1)
+    neg = used & ~((side > tol) & other).any(axis=-1)
+    return np.stack([nx, ny], axis=-1), a, pos, neg
 
 
 def stability_margins(feet: ArrayLike, stance: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
