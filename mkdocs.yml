@@ -21,6 +21,7 @@ nav:
   - Getting started: getting-started.md
   - Tutorials:
       - 1. Train a foothold cost model: tutorials/01-foothold-cost-model.md
+      - 2. Footsteps on your own map: tutorials/02-footsteps-on-your-map.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md
