@@ -74,8 +74,14 @@ def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict
             }
         }
     if options.solver == "fatrop":
+        n = len(nlp.path_rows)
+        nv = nlp.nv
         return "fatrop", common | {
-            "structure_detection": "auto",
+            "structure_detection": "manual",
+            "N": n - 1,
+            "nx": [2 * nv] * n,
+            "nu": [nlp.stage_size - 2 * nv] * n,
+            "ng": list(nlp.path_rows),
             "equality": nlp.equality,
             "debug": False,
             "fatrop": {
@@ -90,7 +96,14 @@ def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict
         qp_options |= {"printLevel": "none", "sparse": True}
     else:
         qp_options |= {
-            "osqp": {"verbose": False, "eps_abs": 1e-9, "eps_rel": 1e-9, "max_iter": 20000},
+            "osqp": {
+                "verbose": False,
+                "eps_abs": 1e-7,
+                "eps_rel": 1e-7,
+                "max_iter": 50000,
+                "polishing": True,
+                "adaptive_rho": True,
+            },
             "warm_start_primal": True,
         }
     return "sqpmethod", common | {

@@ -62,6 +62,8 @@ class WalkingNLP:
         stage_size: Variables per knot.
         derivatives: ``grad_f``, ``jac_g``, ``hess_lag`` assembled per knot (or None: CasADi's
             automatic derivatives of the whole NLP).
+        path_rows: Number of path (non-gap) rows of each knot, for fatrop's stage structure.
+        nv: Tangent-space dimension (the state of a knot is ``[δ, v]``, ``2 nv``).
 
     """
 
@@ -78,6 +80,8 @@ class WalkingNLP:
     cost_names: tuple[str, ...]
     stage_size: int
     derivatives: dict[str, ca.Function] | None = None
+    path_rows: tuple[int, ...] = ()
+    nv: int = 0
 
     @property
     def equality(self) -> list[bool]:
@@ -126,35 +130,42 @@ def build_nlp(
     rows_k = blocks_.knot_row_bounds(layout, robot, schedule, options, weight, mu)
     rows_i = blocks_.interval_row_bounds(robot, schedule, options)
     index, lbg, ubg, rows = [], [], [], []
+    stage_rows: list[int] = []
     n_knot_rows = layout.size
     n_int_rows = 2 * nv + nf * options.swing_samples
     offset_int = n_knot_rows * n
+    # stage-wise order, as fatrop's structure detection wants it ([gap_0, path_0, gap_1, ...]):
+    # the integration rows k -> k+1, then the knot's rows, then the interval's swing samples
+    # (which depend on knot k only); the last knot's rows close the list
     for k in range(n):
-        for j, lo, up, info in rows_k[k]:
-            index.append(k * n_knot_rows + j)
+        stage: list[tuple[int, float, float, RowInfo]] = []
+        if k < n - 1:
+            base_i = offset_int + k * n_int_rows
+            stage += [(base_i + j, lo, up, r) for j, lo, up, r in rows_i[k] if j < 2 * nv]
+        stage += [(k * n_knot_rows + j, lo, up, r) for j, lo, up, r in rows_k[k]]
+        if k < n - 1:
+            stage += [(base_i + j, lo, up, r) for j, lo, up, r in rows_i[k] if j >= 2 * nv]
+        stage_rows.append(len(stage) - (2 * nv if k < n - 1 else 0))
+        for j, lo, up, info in stage:
+            index.append(j)
             lbg.append(lo)
             ubg.append(up)
             rows.append(info)
-        if k < n - 1:
-            for j, lo, up, info in rows_i[k]:
-                index.append(offset_int + k * n_int_rows + j)
-                lbg.append(lo)
-                ubg.append(up)
-                rows.append(info)
     g_all = ca.vertcat(ca.vec(G_knot), ca.vec(G_int))
     g = g_all[index]
 
     knot_costs = ca.sum2(C_knot) / n
-    rate = ca.sum2(C_rate) / float(schedule.t[-1] - schedule.t[0])
+    # fatrop needs a stage-wise Hessian; the force-rate term couples u_k and u_k+1: dropped there
+    rate_weight = 0.0 if options.solver == "fatrop" else 1.0 / float(schedule.t[-1] - schedule.t[0])
+    rate = ca.sum2(C_rate) * rate_weight
     cost_vector = ca.vertcat(knot_costs, rate)
     objective = ca.sum1(cost_vector)
 
     lbw, ubw, w0, var_rows = blocks_.variable_bounds(robot, schedule, guess, weight, options)
     derivatives = None
     if options.structured_derivatives:
-        duration = float(schedule.t[-1] - schedule.t[0])
         derivatives = structured_derivatives(
-            knot_fn, interval_fn, P, PI, index, 1.0 / n, 1.0 / duration
+            knot_fn, interval_fn, P, PI, index, 1.0 / n, rate_weight
         )
     outputs = _outputs_function(robot, twin, w, W, guess, weight, cost_vector, options)
     return WalkingNLP(
@@ -171,6 +182,8 @@ def build_nlp(
         cost_names=COST_NAMES,
         stage_size=nw,
         derivatives=derivatives,
+        path_rows=tuple(stage_rows),
+        nv=nv,
     )
 
 
