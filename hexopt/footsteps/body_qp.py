@@ -110,8 +110,9 @@ def refine_body_pose(
     yaw: float,
     margin: float,
     fix_xy: bool = False,
+    tilt: tuple[float, float] = (0.0, 0.0),
 ) -> RefinedPose:
-    """Refine a level search pose with the body QP (see the module doc).
+    """Refine a search pose with the body QP (see the module doc).
 
     Args:
         geom: The robot's search geometry.
@@ -123,6 +124,7 @@ def refine_body_pose(
         margin: Required stability margin [m].
         fix_xy: Keep the horizontal position (refine height and attitude only), e.g. for the
             last phase, which must end in the goal region.
+        tilt: Search pose ``(roll, pitch)`` [rad], the linearisation point.
 
     Returns:
         The accepted pose; ``scale = 0`` means the QP step was rejected and the search pose kept.
@@ -130,12 +132,12 @@ def refine_body_pose(
     """
     position = np.asarray(position, dtype=float)
     feet = np.asarray(feet, dtype=float)
-    cy, sy = np.cos(yaw), np.sin(yaw)
-    rz_t = np.array([[cy, sy, 0.0], [-sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    r = (feet - position) @ rz_t.T  # base-frame feet at the search pose
+    roll0, pitch0 = float(tilt[0]), float(tilt[1])
+    rotation = rotation_zyx(roll0, pitch0, yaw)
+    r = (feet - position) @ rotation  # base-frame feet at the search pose
     n = len(feet)
     jac = np.zeros((n, 3, 5))
-    jac[:, :, :3] = -rz_t
+    jac[:, :, :3] = -rotation.T
     jac[:, :, 3] = np.stack([np.zeros(n), r[:, 2], -r[:, 1]], axis=1)  # [r]x e_x
     jac[:, :, 4] = np.stack([-r[:, 2], np.zeros(n), r[:, 0]], axis=1)  # [r]x e_y
     roll_t, pitch_t, a, b = terrain_attitude(feet, yaw)
@@ -153,7 +155,8 @@ def refine_body_pose(
     sel = np.zeros((2, 5))
     sel[0, 0] = sel[1, 1] = 1.0
     rows += [sel, np.eye(5)[3:5], np.eye(5)[2:3], np.eye(5)]
-    targets += [centre - com0, np.array([roll_t, pitch_t]), np.array([z_target - position[2]])]
+    targets += [centre - com0, np.array([roll_t - roll0, pitch_t - pitch0])]
+    targets += [np.array([z_target - position[2]])]
     targets += [np.zeros(5)]
     weights += [np.full(2, W_COM), np.full(2, W_LEVEL), np.full(1, W_HEIGHT), np.full(5, W_REG)]
     J, e, w = np.vstack(rows), np.concatenate(targets), np.concatenate(weights)
@@ -173,7 +176,7 @@ def refine_body_pose(
     for scale in (1.0, 0.5, 0.25, 0.0):
         d = delta * scale
         pos = position + d[:3]
-        rpy = np.array([d[3], d[4], yaw])
+        rpy = np.array([roll0 + d[3], pitch0 + d[4], yaw])
         ok, worst = _feasible(geom, feet, planes, pos, rpy, margin)
         if ok or scale == 0.0:
             return RefinedPose(pos, rpy, status, scale, worst)

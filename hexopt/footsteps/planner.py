@@ -133,7 +133,7 @@ def plan_from_search(
         initial_footholds=start.feet.copy(),
         initial_body=BodyPose(
             (float(start.body[0]), float(start.body[1]), float(start.body[2])),
-            (0.0, 0.0, float(start.body[3])),
+            (float(start.body[4]), float(start.body[5]), float(start.body[3])),
         ),
         phases=tuple(phases),
         terrain=terrain_file,
@@ -150,11 +150,11 @@ def _pose(
     opt: PlannerOptions,
     fix_xy: bool = False,
 ) -> tuple[tuple[Any, Any, Any, Any], float]:
-    level = (node.body[:3].copy(), np.array([0.0, 0.0, node.body[3]]), None, "")
+    level = (node.body[:3].copy(), node.body[[4, 5, 3]].copy(), None, "")
     if not opt.refine_body:
         return level, node.margin
     pose = refine_body_pose(
         geom, node.feet, stance_now, stance_next, node.body[:3], float(node.body[3]),
-        opt.stability_margin, fix_xy=fix_xy,
+        opt.stability_margin, fix_xy=fix_xy, tilt=(float(node.body[4]), float(node.body[5])),
     )  # fmt: skip
     return (pose.position, pose.rpy, pose.scale, pose.status), pose.margin

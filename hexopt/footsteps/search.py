@@ -51,6 +51,9 @@ from hexopt.footsteps.walker import REACH_HALF_EXTENT, LegGeometry
 from hexopt.gait.schedule import Gait
 from hexopt.terrain.heightmap import HeightMap
 
+#: Largest body roll and pitch the search tries [rad] (the body is parallel to the footholds).
+MAX_TILT = 0.35
+
 #: Foothold combinations per body pose checked for spacing and stability (the cheapest ones).
 COMBOS_PER_POSE = 16
 
@@ -70,7 +73,7 @@ class SearchNode:
         phase: Number of phases done.
         feet: ``[n_legs, 3]`` world footholds [m].
         feet_cost: ``[n_legs]`` cost-map value of each foothold.
-        body: ``[4]`` level body pose ``(x, y, z, yaw)`` [m, rad].
+        body: ``[6]`` body pose ``(x, y, z, yaw, roll, pitch)`` [m, rad].
         g: Cost so far.
         f: Ranking value (cost so far + estimate of the rest).
         margin: Stability margin of the step that led here [m].
@@ -146,6 +149,21 @@ def _wrap(angle: NDArray[np.float64] | float) -> Any:
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
+def _rotations(body: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``[B, 3, 3]`` base-to-world rotations ``Rz(yaw) Ry(pitch) Rx(roll)`` of poses ``[B, 6]``."""
+    cy, sy = np.cos(body[:, 3]), np.sin(body[:, 3])
+    cr, sr = np.cos(body[:, 4]), np.sin(body[:, 4])
+    cp, sp = np.cos(body[:, 5]), np.sin(body[:, 5])
+    return np.stack(
+        [
+            np.stack([cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], -1),
+            np.stack([sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], -1),
+            np.stack([-sp, cp * sr, cp * cr], -1),
+        ],
+        -2,
+    )
+
+
 def _rot(yaw: NDArray[np.float64]) -> NDArray[np.float64]:
     """``[..., 2, 2]`` planar rotations."""
     c, s = np.cos(yaw), np.sin(yaw)
@@ -215,7 +233,8 @@ class FootstepSearch:
             )
         z = self.terrain.height(xy[:, 0], xy[:, 1])
         feet = np.column_stack([xy, z])
-        body = np.array([x, y, float(z.mean()) + geom.body_height, yaw])
+        body = np.array([x, y, 0.0, yaw, 0.0, 0.0])
+        self._attitude(body[None], feet)
         dist = float(np.hypot(goal.x - x, goal.y - y))
         node = SearchNode(0, feet, self._foot_costs(feet), body, 0.0, 0.0, np.inf, dist)
         local = self._local(feet[None], body[None])[0]
@@ -247,12 +266,9 @@ class FootstepSearch:
     # --- geometry helpers ----------------------------------------------------------------------
 
     def _local(self, feet: NDArray[np.float64], body: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Feet ``[B, m, 3]`` in the level base frames of bodies ``[B, 4]``."""
-        d = feet - body[:, None, :3]
-        c, s = np.cos(body[:, 3])[:, None], np.sin(body[:, 3])[:, None]
-        return np.stack(
-            [c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], d[..., 2]], -1
-        )
+        """Points ``[B, ..., 3]`` [m] in the base frames of body poses ``[B, 6]``."""
+        d = feet - body.reshape(len(body), *([1] * (feet.ndim - 2)), 6)[..., :3]
+        return np.einsum("bij,b...i->b...j", _rotations(body), d)
 
     def _com(self, body: NDArray[np.float64]) -> NDArray[np.float64]:
         off = self.geom.com_offset
@@ -281,13 +297,26 @@ class FootstepSearch:
             out[k, : len(f)] = f
         return out
 
-    def _body_z(self, feet: NDArray[np.float64]) -> float:
-        """Body height [m]: nominal above the mean of the mean and the lowest foot height.
+    def _attitude(self, body: NDArray[np.float64], feet: NDArray[np.float64]) -> None:
+        """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet.
 
-        Biased low because a leg reaches further up than down from its nominal posture.
+        The body is parallel to the plane fitted through ``feet`` (tilt clipped to
+        ``MAX_TILT``), its height ``body_height`` above that plane, lowered by half the depth
+        of the lowest foot below the plane (a leg reaches further up than down).
         """
-        z = feet[:, 2]
-        return float(0.5 * (z.mean() + z.min()) + self.geom.body_height)
+        design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
+        normal = design.T @ design
+        if abs(np.linalg.det(normal)) < 1e-12:
+            a, b, c = 0.0, 0.0, float(feet[:, 2].mean())
+        else:
+            a, b, c = np.linalg.solve(normal, design.T @ feet[:, 2])
+        low = min(0.0, float((feet[:, 2] - design @ np.array([a, b, c])).min()))
+        yaw = body[:, 3]
+        slope_x = a * np.cos(yaw) + b * np.sin(yaw)
+        slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
+        body[:, 2] = a * body[:, 0] + b * body[:, 1] + c + self.geom.body_height + 0.5 * low
+        body[:, 4] = np.clip(np.arctan(slope_y), -MAX_TILT, MAX_TILT)
+        body[:, 5] = np.clip(-np.arctan(slope_x), -MAX_TILT, MAX_TILT)
 
     def _heuristic(self, dist: float | NDArray[np.float64], goal: Goal) -> Any:
         return self.opt.w_phase * np.maximum(0.0, dist - goal.tolerance) / self.dmax
@@ -303,9 +332,10 @@ class FootstepSearch:
     def _body_lattice(
         self, node: SearchNode, goal: Goal
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return candidate body poses ``[B, 4]`` after the next phase, and sideways offsets.
+        """Return candidate body poses ``[B, 6]`` after the next phase, and sideways offsets.
 
-        The heights are filled in later; the offsets ``[B]`` are in units of the largest advance.
+        Poses are ``(x, y, z, yaw, roll, pitch)``; height and tilt are filled in later
+        (:meth:`_attitude`); the offsets ``[B]`` are in units of the largest advance.
         """
         pos, yaw = node.body[:2], float(node.body[3])
         to_goal = np.array([goal.x, goal.y]) - pos
@@ -324,8 +354,9 @@ class FootstepSearch:
         A, Lt, Y = A.ravel(), Lt.ravel(), Y.ravel()
         moves = (A > 0) | (Lt != 0) | (Y != yaw)
         A, Lt, Y = A[moves], Lt[moves], Y[moves]
+        zero = np.zeros(len(A))
         body = np.column_stack(
-            [pos[0] + A * u[0] + Lt * v[0], pos[1] + A * u[1] + Lt * v[1], np.zeros(len(A)), Y]
+            [pos[0] + A * u[0] + Lt * v[0], pos[1] + A * u[1] + Lt * v[1], zero, Y, zero, zero]
         )
         return body, np.abs(Lt) / self.dmax
 
@@ -354,7 +385,10 @@ class FootstepSearch:
         body = np.concatenate([b for b, _ in lattices])
         lateral = np.concatenate([lat for _, lat in lattices])
         for k, node in enumerate(beam):
-            body[parent == k, 2] = self._body_z(node.feet)
+            rows = parent == k
+            sub = body[rows]
+            self._attitude(sub, node.feet)
+            body[rows] = sub
         feet0 = np.stack([n.feet for n in beam])[parent]  # [B, n, 3]
         cost0 = np.stack([n.feet_cost for n in beam])[parent]
         B, L = len(body), len(S)
@@ -372,11 +406,7 @@ class FootstepSearch:
             return []
         pts = self.cands.points[idx]  # [L, C, 3]
         pcost = np.where(idx >= 0, self.cands.cost[idx], np.inf)  # [L, C]
-        d = pts[None] - body[:, None, None, :3]  # [B, L, C, 3]
-        c, sn = np.cos(body[:, 3])[:, None, None], np.sin(body[:, 3])[:, None, None]
-        local = np.stack(
-            [c * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + c * d[..., 1], d[..., 2]], -1
-        )
+        local = self._local(np.broadcast_to(pts, (B, *pts.shape)), body)  # [B, L, C, 3]
         ok = geom.reach.contains(S[None, :, None], local) & (idx >= 0)[None]
         ok &= np.abs(pts[None, ..., 2] - old[:, :, None, 2]) <= opt.max_step_height
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
@@ -486,7 +516,7 @@ class FootstepSearch:
         body, lateral = self._body_lattice(node, goal)
         if len(body) == 0:
             return []
-        body[:, 2] = self._body_z(node.feet)
+        self._attitude(body, node.feet)
         local = self._local(np.broadcast_to(node.feet, (len(body), *node.feet.shape)), body)
         ok = self.geom.reach.contains(self.legs[None], local).all(axis=1)
         stats.last_layer[REASONS[0]] += int((~ok).sum())
