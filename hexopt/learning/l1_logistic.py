@@ -41,7 +41,8 @@ class L1Fit:
         status: Solver status: ``"optimal"``, or ``"optimal_inaccurate"`` when the solver stopped
             at reduced accuracy (typical when all weights are exactly zero).
         solver: Which solver produced it.
-        solve_time: Wall time of the solve [s].
+        solve_time: Wall time of the solve [s] (compilation included).
+        compile_time: Part of it spent compiling the problem for the solver [s] (cvxpy only).
 
     """
 
@@ -52,6 +53,7 @@ class L1Fit:
     status: str
     solver: str
     solve_time: float
+    compile_time: float = 0.0
 
     @property
     def n_nonzero(self) -> int:
@@ -171,7 +173,10 @@ class L1LogisticProblem:
         w = np.asarray(self._w.value, dtype=float).copy()
         b = float(self._b.value)
         objective = l1_objective(w, b, self.x, self.y, self._lam.value)
-        return L1Fit(w, b, float(lam), objective, status, f"cvxpy/{self.solver}", elapsed)
+        compile_time = float(self.problem.compilation_time or 0.0)
+        return L1Fit(
+            w, b, float(lam), objective, status, f"cvxpy/{self.solver}", elapsed, compile_time
+        )
 
     def path(self, lams: ArrayLike) -> list[L1Fit]:
         """Solve for each ``λ`` in ``lams`` in turn (one compilation, warm starts)."""
