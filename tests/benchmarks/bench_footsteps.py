@@ -5,10 +5,13 @@ path ``--distance`` m long plus a margin, its geometric foothold cost (or the le
 cost map with ``--costmap default``), the Snake Monster's reach maps and a tripod gait with
 ``--stride`` so that the path takes about 30 phases. Timed: :func:`plan_footsteps` end to end
 (candidates + beam search + one OSQP body QP per phase), ``--repeats`` runs after one warm-up,
-for each ``--beam-widths``; reported per width: median and min wall time, the search alone,
-phases planned, nodes expanded, children generated, backtracks. The target (issue 4) is
-≤ 125 ms for 30 steps, a published planner's figure; the machine may be shared, so compare
-medians taken in the same process.
+for each ``--beam-widths``; reported per width: median and min wall time, median CPU time
+(``process_time``: less sensitive to other jobs on a shared machine), the search alone, the
+time per 30 phases, phases planned, nodes expanded, children generated, backtracks. With the
+default stride the body advances ~6 cm per phase on this terrain (stability at full stride
+needs sway), so 3 m take ~45 phases; ``ms_per_30_phases`` is the figure to compare. The
+target (issue 4) is ≤ 125 ms for 30 steps, a published planner's figure; the machine may be
+shared, so compare medians taken in the same process.
 """
 
 from __future__ import annotations
@@ -76,11 +79,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             return plan_footsteps(terrain, cost, valid, geom, gait, (0.0, 0.0, 0.0), goal, options)
 
         plan = once()  # warm-up, and the plan whose counters we report
-        walls, searches = [], []
+        walls, cpus, searches = [], [], []
         for _ in range(args.repeats):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             timed = once()
             walls.append(time.perf_counter() - start)
+            cpus.append(time.process_time() - cpu)
             searches.append(timed.meta["time_search"])
         feet = np.concatenate([p.footholds for p in plan.phases])
         iy, ix = terrain.cell_of(feet[:, 0], feet[:, 1])
@@ -91,15 +95,21 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 "swing_steps": sum(len(p.swing_legs) for p in plan.phases),
                 "median_ms": 1e3 * statistics.median(walls),
                 "min_ms": 1e3 * min(walls),
+                "cpu_median_ms": 1e3 * statistics.median(cpus),
                 "search_median_ms": 1e3 * statistics.median(searches),
                 "ms_per_phase": 1e3 * statistics.median(walls) / len(plan.phases),
+                "ms_per_30_phases": 30e3 * statistics.median(walls) / len(plan.phases),
+                "cpu_ms_per_30_phases": 30e3 * statistics.median(cpus) / len(plan.phases),
                 "nodes_expanded": plan.meta["nodes_expanded"],
                 "children_generated": plan.meta["children_generated"],
                 "backtracks": plan.meta["backtracks"],
                 "candidates": plan.meta["candidates"],
                 "mean_foothold_cost": float(np.mean(cost[iy, ix])),
                 "min_stability_margin_m": plan.meta["min_stability_margin"],
-                "target_met_125ms": bool(statistics.median(walls) <= 0.125),
+                "target_125ms_met_for_the_whole_path": bool(statistics.median(walls) <= 0.125),
+                "target_125ms_met_per_30_phases": bool(
+                    30 * statistics.median(walls) / len(plan.phases) <= 0.125
+                ),
             }
         )
     return {
