@@ -30,6 +30,7 @@ from typing import Any
 
 from hexopt.errors import ConfigError, HexoptError, ProblemFileError
 from hexopt.footsteps.options import PlannerOptions
+from hexopt.footsteps.search import Goal
 from hexopt.gait.options import GaitOptions
 
 if sys.version_info >= (3, 11):
@@ -73,14 +74,8 @@ class Pose2D:
     yaw: float = 0.0
 
 
-@dataclass(frozen=True)
-class GoalRegion:
-    """The goal: centre ``x``, ``y`` [m], radius ``tolerance`` [m], optional ``yaw`` [rad]."""
-
-    x: float
-    y: float
-    tolerance: float = 0.1
-    yaw: float | None = None
+#: The ``[goal]`` section: the footstep search's goal region (one class for both).
+GoalRegion = Goal
 
 
 @dataclass(frozen=True)
