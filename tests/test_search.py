@@ -171,3 +171,16 @@ def test_plan_json_round_trip(robot, geom, tmp_path):
     for a, b in zip(plan.phases, back.phases):
         assert np.array_equal(a.footholds, b.footholds) and a.body == b.body
     assert back.meta["nodes_expanded"] == plan.meta["nodes_expanded"]
+
+
+def test_search_is_deterministic(robot, geom):
+    """The same problem gives the same plan: identical footholds, body poses equal to the body
+    QP's tolerance (the OSQP workspace is reused between solves)."""
+    hm = make_terrain("rubble", length=2.0, n_rocks=20, seed=2, flat_start=0.45)
+    goal = Goal(0.8, 0.0, 0.1)
+    a, b = (plan_on(robot, geom, hm, goal) for _ in range(2))
+    assert len(a.phases) == len(b.phases)
+    for pa, pb in zip(a.phases, b.phases):
+        assert np.array_equal(pa.footholds, pb.footholds)
+        assert pa.body.position == pytest.approx(pb.body.position, abs=1e-7)
+        assert pa.body.rpy == pytest.approx(pb.body.rpy, abs=1e-7)

@@ -37,6 +37,12 @@ def _axes(terrain: HeightMap, cost: NDArray[np.float64], valid: NDArray[np.bool_
         interpolation="nearest",
     )
     ax.set_facecolor("#bbbbbb")
+    heights = terrain.heights
+    if np.ptp(heights) > 1e-6:  # height contours, so steps, gaps and hills show through
+        ax.contour(
+            terrain.x_coords, terrain.y_coords, heights, levels=8, colors="black",
+            linewidths=0.4, alpha=0.35,
+        )  # fmt: skip
     fig.colorbar(image, ax=ax, fraction=0.025, pad=0.01, label="foothold cost (0 good, 1 bad)")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
