@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -154,3 +156,6 @@ def test_publish_creates_the_folder_by_rename(tmp_path):
         publish(staged, out)
     assert [p.name for p in out.iterdir()] == ["plan.json"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["new"]
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o777 & ~umask

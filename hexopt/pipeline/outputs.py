@@ -66,6 +66,12 @@ def staging_dir(out_dir: Path) -> Iterator[Path]:
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
+
+
 def publish(staged: Path, out_dir: Path) -> tuple[str, ...]:
     """Move every file of ``staged`` into ``out_dir``; drop stale outputs of an earlier run.
 
@@ -75,6 +81,7 @@ def publish(staged: Path, out_dir: Path) -> tuple[str, ...]:
     names = tuple(sorted(p.name for p in staged.iterdir()))
     if not out_dir.exists():
         try:
+            os.chmod(staged, 0o777 & ~_umask())  # mkdtemp makes 0700; a folder gets the umask
             os.rename(staged, out_dir)
             return names
         except OSError:

@@ -349,7 +349,7 @@ def format_summary(result: PipelineResult) -> str:
     s = result.summary
     solver = s["solver"]
     lines = [
-        f"problem    {s['problem']}  ({s['robot']} on {s['terrain']})",
+        f"problem    {s['problem']}  ({s['robot']} on {str(s['terrain']).split('(')[0]})",
         f"route      ({s['start'][0]:.2f}, {s['start'][1]:.2f}) -> ({s['goal'][0]:.2f}, "
         f"{s['goal'][1]:.2f}) m: {s['distance']:.2f} m, body moved {s['distance_travelled']:.2f} m",
         f"plan       {s['phases']} phases, {s['steps']} steps, {s['duration']:.2f} s of walking",

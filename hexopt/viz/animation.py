@@ -56,10 +56,10 @@ def render_animation(
     *,
     terrain: HeightMap | None = None,
     fps: float = 12.0,
-    max_frames: int = 60,
+    max_frames: int = 48,
     window: float = 0.9,
     max_cells: int = 90,
-    dpi: int = 90,
+    dpi: int = 85,
     progress: bool = True,
 ) -> Path:
     """Write a GIF of the robot walking over the terrain surface.

@@ -116,6 +116,35 @@ def _draw_panel(
     return im
 
 
+def view_box(
+    terrain: HeightMap,
+    plan: FootstepPlan | None,
+    trajectory: TrajectoryData | None,
+    goal: tuple[float, float] | None,
+    zoom: float | None,
+) -> tuple[float, float, float, float]:
+    """``(x0, x1, y0, y1)`` [m] around everything drawn, ``zoom`` [m] wider, within the map."""
+    extent = terrain.extent
+    points = []
+    if plan is not None:
+        points += [np.asarray(plan.initial_footholds)[:, :2]]
+        points += [np.asarray(p.footholds)[:, :2] for p in plan.phases]
+    if trajectory is not None:
+        points.append(trajectory.com[:, :2])
+    if goal is not None:
+        points.append(np.asarray(goal, dtype=float).reshape(1, 2))
+    if zoom is None or not points:
+        return extent
+    xy = np.vstack(points)
+    lo, hi = xy.min(axis=0) - zoom, xy.max(axis=0) + zoom
+    return (
+        max(extent[0], float(lo[0])),
+        min(extent[1], float(hi[0])),
+        max(extent[2], float(lo[1])),
+        min(extent[3], float(hi[1])),
+    )
+
+
 def plot_top_view(
     terrain: HeightMap,
     *,
@@ -125,6 +154,7 @@ def plot_top_view(
     goal: tuple[float, float] | None = None,
     numbers: bool = True,
     max_polygons: int = 8,
+    zoom: float | None = 0.25,
     title: str | None = None,
 ) -> Figure:
     """Terrain (and cost map) seen from above with the plan drawn over it.
@@ -142,11 +172,13 @@ def plot_top_view(
         numbers: Write the step numbers next to the footholds.
         max_polygons: Most support polygons drawn (evenly spread over the swing phases), so
             long plans stay readable.
+        zoom: Show only the plan's footholds, CoM path and goal plus this margin [m] (inside
+            the map); None shows the whole map.
         title: Figure title.
 
     """
     with paper_style():
-        x0, x1, y0, y1 = terrain.extent
+        x0, x1, y0, y1 = view_box(terrain, plan, trajectory, goal, zoom)
         wide = (x1 - x0) / max(y1 - y0, 1e-9) > 1.6
         panels = 1 if costmap is None else 2
         rows, cols = (panels, 1) if wide else (1, panels)
