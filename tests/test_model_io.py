@@ -86,3 +86,32 @@ def test_shipped_default_model_is_small_and_valid():
     assert model.spec == FeatureSpec.templates("115", 50.0, 0.01)
     assert model.weights.size == 115 and 0 < model.n_nonzero < 115
     assert model.info["train_accuracy"] > 0.8
+
+
+def test_train_command_from_a_label_file_gives_a_usable_model(tmp_path):
+    """Labels from `hexopt label` train an L1-LR file that `hexopt costmap --model` uses."""
+    from hexopt.cli import main
+    from hexopt.learning import CostMap
+
+    labels = tmp_path / "labels.csv"
+    assert main(["label", "topobathy", "--n", "60", "--out", str(labels), "--oracle"]) == 0
+    model_file = tmp_path / "mine.json"
+    args = ["experiments", "train", "--labels", str(labels), "--with-templates"]
+    assert main([*args, "--bank", "51", "--out", str(model_file)]) == 0
+    model = load_model(model_file)
+    assert model.info["n_train"] == 60 + 51 and model.spec.bank == "51"
+    out = tmp_path / "cm"
+    assert main(["costmap", "topobathy", "--model", str(model_file), "--out", str(out)]) == 0
+    assert CostMap.load(out / "costmap.npz").model_name == model.name
+
+
+def test_train_command_rejects_a_wrong_suffix_and_no_data(tmp_path, capsys):
+    """A forest asked into a .json file, or no training data, fails with one clear line."""
+    from hexopt.cli import main
+
+    base = ["experiments", "train", "--oracle-terrain", "jacksboro", "--n", "30"]
+    assert main([*base, "--learner", "forest", "--out", str(tmp_path / "f.json")]) != 0
+    assert main(["experiments", "train", "--out", str(tmp_path / "m.json")]) != 0
+    err = capsys.readouterr().err
+    assert ".joblib" in err and "no training data" in err
+    assert not list(tmp_path.iterdir())

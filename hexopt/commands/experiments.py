@@ -5,6 +5,10 @@
   CSV, PNG and JSON.
 - ``hexopt experiments default-model [--out PATH]``: retrain the shipped default L1-LR model
   (:mod:`hexopt.learning.training`).
+- ``hexopt experiments train --labels CSV ... --learner l1lr|forest|forest-regressor --out
+  FILE``: train a model on label files (from ``hexopt label``) and/or ``--oracle-terrain NAME``
+  patches labelled by the oracle; ``.json`` for L1-LR, ``.joblib`` for forests; use it with
+  ``hexopt costmap TERRAIN --model FILE``.
 """
 
 from __future__ import annotations
@@ -35,6 +39,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     default.add_argument("--seed", type=int, default=0, help="seed of the patch draw [0]")
     default.set_defaults(func=run_default)
+
+    train = sub.add_parser("train", help="train a foothold model on label files / oracle labels")
+    train.add_argument("--labels", type=Path, nargs="*", default=[], help="label CSV files")
+    train.add_argument(
+        "--oracle-terrain", nargs="*", default=[], metavar="NAME", help="terrains to sample"
+    )
+    train.add_argument("--n", type=int, default=500, help="oracle patches per terrain [500]")
+    train.add_argument("--learner", choices=("l1lr", "forest", "forest-regressor"), default="l1lr")
+    train.add_argument("--bank", choices=("115", "51"), default="115", help="L1-LR features")
+    train.add_argument("--h", type=float, default=50.0, help="kernel bandwidth [1/m²] [50]")
+    train.add_argument("--lam", type=float, default=0.05, help="L1 weight λ [0.05]")
+    train.add_argument("--trees", type=int, default=1000, help="forest trees [1000]")
+    train.add_argument("--node-size", type=int, default=5, help="forest min_samples_leaf [5]")
+    train.add_argument("--with-templates", action="store_true", help="add the bank's templates")
+    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--out", type=Path, required=True, help="model file (.json / .joblib)")
+    train.set_defaults(func=run_train)
     parser.set_defaults(func=lambda args: parser.print_help() or 2)
 
 
@@ -69,5 +90,66 @@ def run_default(args: argparse.Namespace) -> int:
         f"wrote {path}: {model.name}, {info['n_train']} patches ({info['n_bad']} bad), "
         f"training accuracy {100 * info['train_accuracy']:.1f} %, "
         f"{info['n_nonzero']} non-zero weights of {model.weights.size}"
+    )
+    return 0
+
+
+def _training_set(args: argparse.Namespace):  # noqa: ANN202 - returns a PatchSet
+    import numpy as np
+
+    from hexopt.errors import ConfigError
+    from hexopt.learning.datasets import sample_cells, template_patches, terrain_patches
+    from hexopt.learning.labels import labels_to_patchset, read_labels
+    from hexopt.terrain import open_terrain
+
+    parts = []
+    for path in args.labels:
+        if not path.is_file():
+            from hexopt.errors import InputFileError
+
+            raise InputFileError(path, "label file not found")
+        parts.append(labels_to_patchset(read_labels(path)))
+    rng = np.random.default_rng(args.seed)
+    for name in args.oracle_terrain:
+        hm = open_terrain(name)
+        parts.append(terrain_patches(hm, sample_cells(hm, args.n, rng), name))
+    if args.with_templates:
+        parts.append(template_patches(args.bank))
+    if not parts:
+        raise ConfigError(
+            "--labels/--oracle-terrain",
+            None,
+            "no training data",
+            hint="give label files or terrains",
+        )
+    data = parts[0]
+    for part in parts[1:]:
+        data = data + part
+    return data
+
+
+def run_train(args: argparse.Namespace) -> int:
+    """Train and save a model."""
+    from hexopt.learning import save_model
+    from hexopt.learning.forest import ForestConfig, train_forest
+    from hexopt.learning.training import accuracy, train_l1_model
+
+    suffix = ".json" if args.learner == "l1lr" else ".joblib"
+    if args.out.suffix != suffix:
+        from hexopt.errors import ConfigError
+
+        raise ConfigError("--out", str(args.out), f"a {args.learner} model is saved as {suffix}")
+    data = _training_set(args)
+    if args.learner == "l1lr":
+        model = train_l1_model(data, args.bank, args.h, args.lam)
+    else:
+        task = "classifier" if args.learner == "forest" else "regressor"
+        config = ForestConfig(n_trees=args.trees, min_samples_leaf=args.node_size, seed=args.seed)
+        model = train_forest(data, task, config)
+    path = save_model(model, args.out)
+    train_acc = accuracy(model.predict(data.patches), data.labels)
+    print(
+        f"wrote {path}: {model.name} on {len(data)} patches ({int((data.labels == -1).sum())} "
+        f"bad), training accuracy {100 * train_acc:.1f} %"
     )
     return 0

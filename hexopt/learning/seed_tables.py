@@ -92,6 +92,47 @@ def _notes(config: ExperimentConfig, base: dict[str, Any], seconds: float) -> st
     )
 
 
+def _overlap(a: dict[str, Any], b: dict[str, Any], key: str) -> bool:
+    return a[f"{key}_ci_low"] <= b[f"{key}_ci_high"] and b[f"{key}_ci_low"] <= a[f"{key}_ci_high"]
+
+
+def observations(rows1: list[dict], rows2: list[dict], base: dict[str, Any]) -> str:
+    """Plain-language findings read off the numbers (not written by hand)."""
+    labelled = [(f"L1-LR {r['features']} + {r['incoming']}", r) for r in rows1] + [
+        (f"forest node {r['node_size']}, {r['templates']} templates + {r['incoming']}", r)
+        for r in rows2
+    ]
+    ranked = sorted(labelled, key=lambda item: -item[1]["test_large_acc"])
+    lines = ["", "Findings (computed from the tables above):", ""]
+    if len(ranked) > 1:
+        (best, b), (second, s2) = ranked[0], ranked[1]
+        separated = "overlap" if _overlap(b, s2, "test_large") else "do not overlap"
+        lines.append(
+            f"- Best on the large test set: {best} ({100 * b['test_large_acc']:.1f} %); "
+            f"its 95 % interval and that of the runner-up ({second}, "
+            f"{100 * s2['test_large_acc']:.1f} %) {separated}."
+        )
+    everyone = [r for _, r in labelled]
+    all_overlap = all(_overlap(a, b, "test20") for a in everyone for b in everyone)
+    lines.append(
+        "- On the 20-patch test set the 95 % intervals of "
+        + ("all methods overlap: it cannot rank them." if all_overlap else "some methods differ.")
+    )
+    majority = base["test_large"]["majority_acc"]
+    at_chance = [n for n, r in labelled if r["test_large_acc"] <= majority + 0.01]
+    if at_chance:
+        lines.append(
+            f"- At or below the majority-class accuracy ({100 * majority:.0f} %) on the large "
+            f"set: {'; '.join(at_chance)}."
+        )
+    lines.append(
+        "- Differences from the founding report are expected: our labels come from a physical "
+        "oracle, not a human; train and test patches come from disjoint map halves; and the "
+        "large test set has intervals narrow enough to rank methods, which 20 patches do not."
+    )
+    return "\n".join(lines) + "\n"
+
+
 def run_seed_tables(
     config: ExperimentConfig, out_dir: str | Path, progress: bool = True
 ) -> dict[str, Any]:
@@ -146,6 +187,7 @@ def run_seed_tables(
     tables = (
         "# Seed tables\n\n## Table 1: L1-LR (h = "
         f"{config.h:g}, λ = {config.lam:g})\n\n{md1}\n## Table 2: random forest\n\n{md2}{notes}"
+        f"{observations(rows1, rows2, base)}"
     )
     write_text_atomic(folder / "tables.md", tables)
     record = {
