@@ -53,7 +53,7 @@ def hull_margin(points, p):
 
 
 def check_plan(plan, robot, geom, hm, goal):
-    """Independent checks of the plan contract with the robot's IK and scipy hulls."""
+    """Independent checks of the plan contract: the robot's IK, scipy hulls, dense arcs."""
     legs = list(plan.leg_names)
     bodies = [plan.initial_body] + [p.body for p in plan.phases]
     for k, phase in enumerate(plan.phases):
@@ -71,6 +71,7 @@ def check_plan(plan, robot, geom, hm, goal):
         assert d.min() >= 0.08 - 1e-9
     end = np.asarray(plan.phases[-1].body.position)
     assert np.hypot(end[0] - goal.x, end[1] - goal.y) <= goal.tolerance + 1e-9
+    assert arc_clearance(plan, hm, plan.phases[0].step_height) >= -1e-9
 
 
 def test_flat_ground_gives_a_regular_tripod(robot, geom):
@@ -184,3 +185,41 @@ def test_search_is_deterministic(robot, geom):
         assert np.array_equal(pa.footholds, pb.footholds)
         assert pa.body.position == pytest.approx(pb.body.position, abs=1e-7)
         assert pa.body.rpy == pytest.approx(pb.body.rpy, abs=1e-7)
+
+
+def wall_terrain():
+    hm = make_terrain("flat", length=2.0)
+    heights = hm.heights.copy()
+    heights[:, (hm.x_coords >= 0.5) & (hm.x_coords < 0.52)] = 0.07  # a 2 cm thick, 7 cm wall
+    return hm.with_heights(heights, name="wall")
+
+
+def arc_clearance(plan, hm, step_height, samples=200):
+    """Smallest height [m] of the promised swing arcs above the bilinear terrain plus the
+    required clearance (1 cm at mid-swing, scaled by the arc's parabola)."""
+    worst = np.inf
+    idx = {leg: k for k, leg in enumerate(plan.leg_names)}
+    s = np.linspace(0.0, 1.0, samples)[1:-1, None]
+    for k, phase in enumerate(plan.phases):
+        for leg in phase.swing_legs:
+            p0, p1 = plan.footholds_before(k)[idx[leg]], phase.footholds[idx[leg]]
+            line = p0 + s * (p1 - p0)
+            apex = max(p0[2], p1[2]) + step_height
+            z = line[:, 2] + (apex - 0.5 * (p0[2] + p1[2])) * 4 * s[:, 0] * (1 - s[:, 0])
+            gap = z - hm.height(line[:, 0], line[:, 1]) - 0.01 * 4 * s[:, 0] * (1 - s[:, 0])
+            worst = min(worst, float(np.min(gap)))
+    return worst
+
+
+def test_swing_arcs_clear_a_wall(robot, geom):
+    """A 7 cm wall is crossed with 10 cm steps (every swing arc clears it), not with 4 cm."""
+    hm = wall_terrain()
+    goal = Goal(1.0, 0.0, 0.1)
+    gait = make_gait(GaitOptions(step_height=0.1), robot.leg_names, robot.hip_positions)
+    cost = geometric_cost(hm)
+    plan = plan_footsteps(hm, cost, None, geom, gait, (0, 0, 0), goal, PlannerOptions(stride=0.2))
+    assert (plan.phases[-1].footholds[:, 0] > 0.52).all()
+    assert arc_clearance(plan, hm, 0.1) >= -1e-9
+    low = make_gait(GaitOptions(step_height=0.04), robot.leg_names, robot.hip_positions)
+    with pytest.raises(PlanningError, match="no reachable foothold|left behind"):
+        plan_footsteps(hm, cost, None, geom, low, (0, 0, 0), goal, PlannerOptions(stride=0.2))

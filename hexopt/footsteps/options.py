@@ -38,6 +38,9 @@ class PlannerOptions:
         stability_margin: Least distance [m] of the centre of mass inside every support polygon.
         min_foot_distance: Least horizontal distance [m] between any two feet.
         max_step_height: Largest height change [m] of one foot in one step.
+        swing_clearance: Least height [m] of a swing foot's arc (apex ``gait.step_height``
+            above the higher foothold) above the terrain at mid-swing, scaled by the arc's
+            parabola towards lift-off and touch-down.
         body_height: Body height above the mean foothold height [m]; ``None`` takes the
             robot's standing height.
         w_foothold: Weight of the cost-map value of each new foothold.
@@ -69,6 +72,7 @@ class PlannerOptions:
     stability_margin: float = 0.02
     min_foot_distance: float = 0.08
     max_step_height: float = 0.12
+    swing_clearance: float = 0.01
     body_height: float | None = None
     w_foothold: float = 4.0
     w_stability: float = 1.0
@@ -87,6 +91,7 @@ class PlannerOptions:
                 raise ConfigError(f"planner.{name}", value, "must be a positive integer")
         positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
         nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
+        nonneg += ["swing_clearance"]
         nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral"]
         for name in positive + nonneg + ["stride", "body_height"]:
             value = getattr(self, name)

@@ -16,16 +16,17 @@ stops — never loops — after ``max_backtracks`` backtracks, ``max_expansions`
 when no layer has children left, and then reports how far it got and why.
 
 **Per phase** ``k`` (gait swing group ``G_k``): the body moves to a lattice pose (advances
-toward the goal, sideways offsets, a yaw step toward the goal heading; height = nominal above
-the feet, biased towards the lowest foot); the stance feet must stay reachable from the new
-pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map
-value + distance from its nominal foothold; within a stride of its old foothold; step height
-≤ ``max_step_height``; the foot stays on its own side); every combination is checked for foot
-spacing ≥ ``min_foot_distance``, no crossing of neighbouring legs, and static stability: the
-centre of mass at the new pose is inside the support polygon of phase ``k``'s stance feet
-*and* of phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in
-a straight line inside phase ``k+1``'s polygon, which
-is convex, so the robot may freeze at any instant without tipping.
+toward the goal, sideways offsets, a yaw step toward the goal heading; parallel to the plane
+of the feet, at the nominal height above it, lowered for a foot below it); the stance feet
+must stay reachable from the new pose; each swing leg takes its ``candidates_per_leg`` best
+reachable candidates (cost-map value + distance from its nominal foothold; within a stride of
+its old foothold; step height ≤ ``max_step_height``; the swing arc clears the terrain; the
+foot stays on its own side); every combination is checked for foot spacing ≥
+``min_foot_distance``, no crossing of neighbouring legs, and static stability: the centre of
+mass at the new pose is inside the support polygon of phase ``k``'s stance feet *and* of
+phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in a
+straight line inside phase ``k+1``'s polygon, which is convex, so the robot may freeze at any
+instant without tipping.
 
 **Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
 ``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
@@ -42,6 +43,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 
 from hexopt.errors import PlanningError
 from hexopt.footsteps.candidates import FootholdCandidates
@@ -209,6 +211,9 @@ class FootstepSearch:
         self.back = np.array([b for _, b in geom.neighbours], dtype=np.int64)
         self.iu = np.triu_indices(n, 1)
         self.window = max(REACH_HALF_EXTENT[0], REACH_HALF_EXTENT[1]) + 0.01
+        self.tall = ndimage.maximum_filter(terrain.heights, size=3, mode="nearest")
+        n = max(5, int(np.ceil(self.stride / terrain.resolution)))
+        self.swing_samples = np.linspace(0.0, 1.0, n + 2)[1:-1]
 
     # --- start state ---------------------------------------------------------------------------
 
@@ -419,6 +424,9 @@ class FootstepSearch:
         score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score = np.where(ok, score, np.inf)
         top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
+        legs_l = np.arange(L)[None, :, None]
+        clear = self._swing_clears(old, pts[legs_l, top])
+        top_score = np.where(clear, top_score, np.inf)
         K = top.shape[2]
         no_foot = ~np.isfinite(top_score.min(axis=2)).all(axis=1) & stance_ok
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
@@ -491,6 +499,31 @@ class FootstepSearch:
             )  # fmt: skip
             for o in order
         ]
+
+    def _swing_clears(
+        self, lift: NDArray[np.float64], land: NDArray[np.float64]
+    ) -> NDArray[np.bool_]:
+        """Whether a swing from ``lift [B, L, 3]`` to each ``land [B, L, K, 3]`` clears the terrain.
+
+        The foot is taken along the arc the plan promises: the straight line between the two
+        footholds raised by a parabola whose apex is ``step_height`` above the higher one.
+        The terrain, max-filtered over 3 × 3 cells, is sampled (nearest grid point) under the
+        arc at most one cell apart, which bounds the bilinear surface everywhere between the
+        samples; it must stay below the arc by ``swing_clearance`` at mid-swing (scaled by the
+        same parabola towards the ends).
+        """
+        s = self.swing_samples
+        p0 = lift[:, :, None, None, :]
+        p1 = land[..., None, :]
+        line = p0 + s[:, None] * (p1 - p0)  # [B, L, K, S, 3]
+        apex = np.maximum(p0[..., 2], p1[..., 2]) + self.gait.step_height
+        bump = 4.0 * s * (1.0 - s)
+        z = line[..., 2] + (apex - 0.5 * (p0[..., 2] + p1[..., 2])) * bump
+        t = self.terrain
+        ix = np.clip(np.rint((line[..., 0] - t.origin[0]) / t.resolution), 0, t.nx - 1)
+        iy = np.clip(np.rint((line[..., 1] - t.origin[1]) / t.resolution), 0, t.ny - 1)
+        ground = self.tall[iy.astype(np.int64), ix.astype(np.int64)]
+        return (ground <= z - self.opt.swing_clearance * bump).all(axis=-1)
 
     @staticmethod
     def _choices(
