@@ -94,3 +94,121 @@ def test_goal_off_the_map(tmp_path):
     assert_clean_error(result, "the goal (9.000, 0.000) m is off the map", "x in [")
     assert not out.exists()
     assert [p for p in tmp_path.iterdir()] == []
+
+
+def user_map(tmp_path: Path) -> tuple[Path, Path]:
+    """A user's 1.4 m x 1.0 m bumpy map, as .npz and as a grayscale .png of the same heights."""
+    import numpy as np
+    from PIL import Image
+
+    from hexopt.terrain import HeightMap, save_terrain
+
+    x = np.arange(-0.5, 0.9 + 1e-9, 0.01)
+    y = np.arange(-0.5, 0.5 + 1e-9, 0.01)
+    gx, gy = np.meshgrid(x, y)
+    heights = 0.01 * (1 + np.sin(6 * gx) * np.cos(5 * gy)) * (gx > 0.3)
+    npz = save_terrain(
+        HeightMap(heights, 0.01, (x[0], y[0]), name="user bumps"), tmp_path / "u.npz"
+    )
+    pixels = np.round(255 * heights / 0.02).astype(np.uint8)[::-1]
+    png = tmp_path / "u.png"
+    Image.fromarray(pixels, mode="L").save(png)
+    return npz, png
+
+
+def assert_success(
+    result: subprocess.CompletedProcess[str], out: Path, pictures: list[str]
+) -> None:
+    """Exit 0, the summary says verified, and every promised file is there and whole."""
+    import json
+
+    import numpy as np
+
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "verdict    OK: converged and verified" in result.stdout
+    for stage in ("terrain", "cost map", "footsteps", "trajectory NLP", "verification"):
+        assert f"{stage} done in" in result.stderr
+    report = json.loads((out / "report.json").read_text())
+    assert report["summary"]["verdict"] == "verified"
+    assert {s["name"] for s in report["stages"]} >= {"footsteps", "trajectory NLP", "verification"}
+    with np.load(out / "trajectory.npz") as data:
+        assert data["q"].shape[0] == data["t"].shape[0] > 2
+    for name in ["plan.json", "costmap.npz", "terrain.npz", *pictures]:
+        assert (out / name).stat().st_size > 0, name
+    assert not [p for p in out.parent.iterdir() if p.name.startswith(".")]
+
+
+@pytest.mark.slow
+def test_default_problem(tmp_path):
+    """`hexopt plan` with no problem runs problems/default.toml to a verified trajectory."""
+    out = tmp_path / "out"
+    result = hexopt("plan", "--out", str(out), "--quiet", cwd=tmp_path)
+    assert_success(
+        result,
+        out,
+        ["top_view.png", "joints.png", "forces.png", "body.png", "walk.gif", "view3d.html"],
+    )
+
+
+@pytest.mark.slow
+def test_user_npz_terrain(tmp_path):
+    """--terrain with the user's .npz plans and verifies a walk over that map."""
+    npz, _ = user_map(tmp_path)
+    out = tmp_path / "out"
+    problem = str(problems_dir() / "flat.toml")
+    result = hexopt(
+        "plan",
+        problem,
+        "--terrain",
+        str(npz),
+        "--goal",
+        "0.25",
+        "0",
+        "--out",
+        str(out),
+        "--pictures",
+        "static",
+        "--quiet",
+        cwd=tmp_path,
+    )
+    assert_success(result, out, ["top_view.png", "joints.png", "forces.png", "body.png"])
+    import numpy as np
+
+    with np.load(out / "terrain.npz") as used, np.load(npz) as given:
+        np.testing.assert_array_equal(used["heights"], given["heights"])
+
+
+@pytest.mark.slow
+def test_user_png_terrain(tmp_path):
+    """--terrain with a grayscale .png (+ resolution and height range) plans on those heights."""
+    npz, png = user_map(tmp_path)
+    out = tmp_path / "out"
+    problem = str(problems_dir() / "flat.toml")
+    result = hexopt(
+        "plan",
+        problem,
+        "--terrain",
+        str(png),
+        "--resolution",
+        "0.01",
+        "--height-range",
+        "0",
+        "0.02",
+        "--origin",
+        "-0.5",
+        "-0.5",
+        "--goal",
+        "0.25",
+        "0",
+        "--out",
+        str(out),
+        "--pictures",
+        "none",
+        "--quiet",
+        cwd=tmp_path,
+    )
+    assert_success(result, out, [])
+    import numpy as np
+
+    with np.load(out / "terrain.npz") as used, np.load(npz) as given:
+        np.testing.assert_allclose(used["heights"], given["heights"], atol=0.02 / 255)
