@@ -39,7 +39,7 @@ def test_candidates_cover_safe_ground(seed):
     """Every safe cell has a candidate within three suppression radii (thinning, not loss)."""
     hm, cost, valid = random_map(seed)
     radius = 0.03
-    cands = foothold_candidates(hm, cost, valid, max_cost=1.0, nms_radius=radius)
+    cands = foothold_candidates(hm, cost, valid, max_cost=1.0, nms_radius=radius, map_margin=0)
     safe = np.argwhere(valid)
     x, y = hm.position_of(safe[:, 0], safe[:, 1])
     d = np.hypot(x[:, None] - cands.points[None, :, 0], y[:, None] - cands.points[None, :, 1])
@@ -77,3 +77,11 @@ def test_bad_cost_inputs():
         foothold_candidates(hm, cost[:-1], valid)
     with pytest.raises(ConfigError, match=r"\[0, 1\]"):
         foothold_candidates(hm, cost + 2.0, valid)
+
+
+def test_map_margin_without_a_valid_mask():
+    """Without a valid mask, candidates still keep map_margin from every map edge."""
+    hm = HeightMap(np.zeros((40, 50)), 0.01)
+    cands = foothold_candidates(hm, np.zeros((40, 50)), nms_radius=0.01, map_margin=0.06)
+    iy, ix = cands.cells.T
+    assert iy.min() >= 6 and ix.min() >= 6 and iy.max() <= 33 and ix.max() <= 43

@@ -5,8 +5,9 @@ and a proposal is dropped when a proposal of a neighbouring block closer than ``
 cheaper (ties go to the lower cell index). What remains is spread out (about one candidate per
 ``nms_radius``² of safe ground, none closer than ``nms_radius`` to a cheaper one), every
 candidate is a cell of cost ≤ ``max_cost`` inside the cost map's valid region (which already
-keeps half a feature patch from the map edge) shrunk by ``edge_margin``. Candidates are sorted
-by x so the search takes a window with two binary searches.
+keeps half a feature patch from the map edge) shrunk by ``edge_margin``, and at least
+``map_margin`` from the map edge. Candidates are sorted by x so the search takes a window
+with two binary searches.
 """
 
 from __future__ import annotations
@@ -80,6 +81,7 @@ def foothold_candidates(
     max_cost: float = 0.6,
     nms_radius: float = 0.03,
     edge_margin: float = 0.0,
+    map_margin: float = 0.06,
 ) -> FootholdCandidates:
     """Pick spread-out low-cost cells of a cost map as foothold candidates.
 
@@ -90,6 +92,9 @@ def foothold_candidates(
         max_cost: Cells costlier than this are never candidates.
         nms_radius: Suppression radius [m] (at least one cell).
         edge_margin: Extra distance [m] kept from invalid cells and the map edge.
+        map_margin: Distance [m] always kept from the map edge (by default a bit more than
+            half an 11-cell feature patch at 1 cm, so hand-made cost arrays without a valid
+            mask get the same border as a learned cost map).
 
     Raises:
         ConfigError: bad shapes or values (see :func:`check_cost_inputs`).
@@ -99,8 +104,11 @@ def foothold_candidates(
     if not nms_radius > 0:
         raise ConfigError("nms_radius", nms_radius, "must be > 0 [m]")
     safe = valid_a.copy()
-    safe[[0, -1], :] = False
-    safe[:, [0, -1]] = False
+    border = max(1, int(np.ceil(map_margin / terrain.resolution)))
+    safe[:border, :] = False
+    safe[-border:, :] = False
+    safe[:, :border] = False
+    safe[:, -border:] = False
     margin_cells = int(np.ceil(edge_margin / terrain.resolution))
     if margin_cells > 0:
         safe = ndimage.binary_erosion(safe, iterations=margin_cells, border_value=0)

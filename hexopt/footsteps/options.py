@@ -35,6 +35,7 @@ class PlannerOptions:
         nms_radius: Non-maximum-suppression radius of foothold candidates [m].
         max_foothold_cost: Cells costlier than this are never stepped on (cost map in [0, 1]).
         edge_margin: Extra distance [m] candidates keep from the invalid border of the cost map.
+        map_margin: Distance [m] candidates always keep from the map edge (≥ half a patch).
         stability_margin: Least distance [m] of the centre of mass inside every support polygon.
         min_foot_distance: Least horizontal distance [m] between any two feet.
         max_step_height: Largest height change [m] of one foot in one step.
@@ -69,6 +70,7 @@ class PlannerOptions:
     nms_radius: float = 0.03
     max_foothold_cost: float = 0.6
     edge_margin: float = 0.0
+    map_margin: float = 0.06
     stability_margin: float = 0.02
     min_foot_distance: float = 0.08
     max_step_height: float = 0.12
@@ -91,7 +93,7 @@ class PlannerOptions:
                 raise ConfigError(f"planner.{name}", value, "must be a positive integer")
         positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
         nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
-        nonneg += ["swing_clearance"]
+        nonneg += ["swing_clearance", "map_margin"]
         nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral"]
         for name in positive + nonneg + ["stride", "body_height"]:
             value = getattr(self, name)

@@ -56,7 +56,7 @@ def plan_footsteps(
     t0 = time.perf_counter()
     cands = foothold_candidates(
         terrain, cost, valid, max_cost=opt.max_foothold_cost, nms_radius=opt.nms_radius,
-        edge_margin=opt.edge_margin,
+        edge_margin=opt.edge_margin, map_margin=opt.map_margin,
     )  # fmt: skip
     cost_a = np.asarray(cost, dtype=float)
     valid_a = np.ones(terrain.shape, bool) if valid is None else np.asarray(valid, dtype=bool)
