@@ -142,3 +142,23 @@ def test_cli_failure_writes_no_success_file(tmp_path, robot, flat):
     assert not (out / "trajectory.npz").exists()
     assert (out / "trajectory.FAILED.npz").is_file()
     assert json.loads((out / "report.json").read_text())["passed"] is False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["fractal", "rubble"])
+def test_rough_terrain_walk_passes_every_check(tmp_path, robot, name):
+    """A 4-step tripod walk over rough terrain converges and its file passes every check."""
+    params = {"length": 2.0, "width": 1.2, "seed": 1, "flat_start": 0.1}
+    terrain = make_terrain(name, **params)
+    plan = tripod_walk_plan(robot, terrain, n_steps=4, step_length=0.1)
+    outcome = optimize_to_files(plan, terrain, robot, TrajoptOptions(knots_per_phase=4), tmp_path)
+    assert outcome.result.converged, outcome.result.summary()
+    assert outcome.verification.passed, outcome.verification.format_table()
+
+
+@pytest.mark.slow
+def test_fatrop_solves_the_same_problem(robot, flat, plan):
+    """fatrop solves the flat walk (force-rate term dropped) and its trajectory verifies."""
+    result = optimize_plan(plan, flat, robot, FAST.with_(solver="fatrop"))
+    assert result.converged, result.summary()
+    assert verify_trajectory(result.trajectory, robot=robot).passed

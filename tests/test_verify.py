@@ -89,3 +89,17 @@ def test_torque_limits_use_the_scaled_limits(standing):
     report = verify_trajectory(tight)
     assert not report["torque_limits"].passed
     assert np.isfinite(report["torque_limits"].value)
+
+
+def test_support_polygon_margin_is_checked(standing):
+    """Standing is inside the hexagon by a few cm; asking a 1 m margin fails the check."""
+    ok = standing.__class__(
+        **{**standing._fields(), "settings": {**standing.settings, "com_margin": 0.01}}
+    )
+    assert verify_trajectory(ok)["support_polygon"].passed
+    far = standing.__class__(
+        **{**standing._fields(), "settings": {**standing.settings, "com_margin": 1.0}}
+    )
+    report = verify_trajectory(far)
+    assert not report["support_polygon"].passed
+    assert 0.01 < report["support_polygon"].value < 1.0

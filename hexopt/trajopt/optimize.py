@@ -103,29 +103,37 @@ def find_violations(nlp: WalkingNLP, w: np.ndarray, limit: int = 10) -> list[Vio
     return summarise(found, limit)
 
 
-def optimize_plan(
+@dataclass
+class PreparedProblem:
+    """A transcribed plan, ready for any solver (see :func:`prepare_problem`).
+
+    Attributes:
+        schedule: Knot grid (robot leg order); guess: initial guess; nlp: the NLP.
+        mu: Friction coefficient used; robot_spec: the plan's robot name or path.
+        times: Wall time of ``schedule``, ``guess`` and ``build`` [s].
+    """
+
+    schedule: Any
+    guess: Any
+    nlp: WalkingNLP
+    mu: float
+    robot_spec: str
+    times: dict[str, float]
+
+
+def prepare_problem(
     plan: FootstepPlan,
     terrain: HeightMap,
     robot: Any,
-    options: TrajoptOptions | None = None,
+    options: TrajoptOptions,
     *,
     twin: Any = None,
-) -> TrajoptResult:
-    """Optimise the whole-body trajectory of ``plan`` on ``terrain``.
-
-    Args:
-        plan: Footstep plan (timing, footholds, body path, step heights).
-        terrain: The height map the plan was made on.
-        robot: Loaded :class:`hexopt.robot.Robot` of the plan.
-        options: NLP options (default :class:`TrajoptOptions`).
-        twin: Its :class:`hexopt.robot.SymbolicTwin` (built here if not given).
+) -> PreparedProblem:
+    """Schedule, initial guess and transcription of ``plan`` (no solver yet).
 
     Raises:
         ConfigError: the plan's legs are not the robot's.
-        SolverNotFoundError: the requested back-end is not available.
-
     """
-    options = options or TrajoptOptions()
     times: dict[str, float] = {}
     start = time.perf_counter()
     schedule = knot_schedule(plan, options.knots_per_phase).in_leg_order(
@@ -143,9 +151,19 @@ def optimize_plan(
     mu = plan.mu if options.mu is None else options.mu
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu)
     times["build"] = time.perf_counter() - start
-    solver, times["setup"] = make_solver(nlp, options)
-    out: SolverOutput = run_solver(solver, nlp, options, times["setup"])
-    times["solve"] = out.solve_time
+    return PreparedProblem(schedule, guess, nlp, mu, plan.robot, times)
+
+
+def finish(
+    prepared: PreparedProblem,
+    out: SolverOutput,
+    robot: Any,
+    terrain: HeightMap,
+    options: TrajoptOptions,
+) -> TrajoptResult:
+    """Judge a solver's output (violations, elastic diagnosis) and build the trajectory."""
+    nlp, schedule = prepared.nlp, prepared.schedule
+    times = dict(prepared.times) | {"setup": out.setup_time, "solve": out.solve_time}
     start = time.perf_counter()
     w = out.w if np.all(np.isfinite(out.w)) else nlp.w0
     found = find_violations(nlp, w)
@@ -168,7 +186,9 @@ def optimize_plan(
         "n_variables": int(nlp.w0.size),
         "n_constraints": int(nlp.lbg.size),
     }
-    trajectory = make_trajectory(robot, terrain, schedule, decoded, options, mu, plan.robot, stats)
+    trajectory = make_trajectory(
+        robot, terrain, schedule, decoded, options, prepared.mu, prepared.robot_spec, stats
+    )
     times["output"] = time.perf_counter() - start
     return TrajoptResult(
         trajectory=trajectory,
@@ -181,6 +201,34 @@ def optimize_plan(
         cost_terms=dict(zip(nlp.cost_names, map(float, decoded["costs"]))),
         solver=out.solver,
         stats=out.stats,
-        unreachable_guess=guess.unreachable,
+        unreachable_guess=prepared.guess.unreachable,
         diagnosis=diagnosis,
     )
+
+
+def optimize_plan(
+    plan: FootstepPlan,
+    terrain: HeightMap,
+    robot: Any,
+    options: TrajoptOptions | None = None,
+    *,
+    twin: Any = None,
+) -> TrajoptResult:
+    """Optimise the whole-body trajectory of ``plan`` on ``terrain``.
+
+    Args:
+        plan: Footstep plan (timing, footholds, body path, step heights).
+        terrain: The height map the plan was made on.
+        robot: Loaded :class:`hexopt.robot.Robot` of the plan.
+        options: NLP options (default :class:`TrajoptOptions`).
+        twin: Its :class:`hexopt.robot.SymbolicTwin` (built here if not given).
+
+    Raises:
+        ConfigError: the plan's legs are not the robot's.
+        SolverNotFoundError: the requested back-end is not available.
+    """
+    options = options or TrajoptOptions()
+    prepared = prepare_problem(plan, terrain, robot, options, twin=twin)
+    solver, setup = make_solver(prepared.nlp, options)
+    out = run_solver(solver, prepared.nlp, options, setup)
+    return finish(prepared, out, robot, terrain, options)

@@ -205,3 +205,35 @@ def swing_clearance(
         where=_where(t, k, foot_names[i]),
         description="min over dense swing samples of foot height - terrain - required clearance",
     )
+
+
+def support_margin(
+    t: NDArray, com: NDArray, footholds: NDArray, contact: NDArray, margin: float, tol: float
+) -> Check:
+    """Smallest distance of the CoM ground projection inside the stance polygon [m].
+
+    The polygon is the convex hull (scipy/Qhull) of the stance footholds at each knot; knots with
+    fewer than three stance feet are skipped. Negative values are outside.
+    """
+    from scipy.spatial import ConvexHull
+
+    worst, where = np.inf, 0
+    for k in range(len(t)):
+        pts = footholds[k, contact[k], :2]
+        if len(pts) < 3:
+            continue
+        hull = ConvexHull(pts)
+        # hull.equations: n·x + d <= 0 inside, with unit outward normals n
+        dist = -(hull.equations[:, :2] @ com[k, :2] + hull.equations[:, 2])
+        if dist.min() < worst:
+            worst, where = float(dist.min()), k
+    value = worst if np.isfinite(worst) else 0.0
+    return Check.bound(
+        "support_polygon",
+        value,
+        margin - tol,
+        sense=">=",
+        unit="m",
+        where=_where(t, where),
+        description="min over knots of the CoM projection's distance inside the stance polygon",
+    )

@@ -126,6 +126,9 @@ def verify_trajectory(
             description="max stance foot speed at the knots",
         )
     )
+    com_margin = float(settings.get("com_margin", -1.0))
+    if com_margin >= 0.0:
+        out.append(checks.support_margin(kn.t, dyn.com, kn.footholds, kn.contact, com_margin, 1e-6))
     times["knots"] = time.perf_counter() - start
 
     start = time.perf_counter()
