@@ -75,6 +75,26 @@ def terrains_table() -> str:
     return "\n".join(rows)
 
 
+def problems_table() -> str:
+    """Markdown table of the shipped problem files: what each one is and what it asks."""
+    from hexopt.io.problem import load_problem
+    from hexopt.paths import problems_dir
+
+    rows = [
+        "| problem | what it is | terrain | start → goal [m] | gait |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for path in sorted(problems_dir().glob("*.toml")):
+        p = load_problem(path)
+        table = p.terrain.table
+        terrain = table.get("generator", table.get("file", "?"))
+        rows.append(
+            f"| `{path.stem}` | {p.description} | `{terrain}` | "
+            f"({p.start.x:g}, {p.start.y:g}) → ({p.goal.x:g}, {p.goal.y:g}) | `{p.gait.type}` |"
+        )
+    return "\n".join(rows)
+
+
 def _tables() -> dict[str, Any]:
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.gait.options import GaitOptions
@@ -86,6 +106,7 @@ def _tables() -> dict[str, Any]:
         "trajopt": lambda: options_table(TrajoptOptions),
         "weights": lambda: options_table(CostWeights),
         "terrains": terrains_table,
+        "problems": problems_table,
     }
 
 
