@@ -139,7 +139,10 @@ def run_train(args: argparse.Namespace) -> int:
         from hexopt.errors import ConfigError
 
         raise ConfigError("--out", str(args.out), f"a {args.learner} model is saved as {suffix}")
+    from hexopt.learning import FootholdModel
+
     data = _training_set(args)
+    model: FootholdModel
     if args.learner == "l1lr":
         model = train_l1_model(data, args.bank, args.h, args.lam)
     else:

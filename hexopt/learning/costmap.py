@@ -132,7 +132,7 @@ def _linear_costs(
 
     spec = model.spec
     bands = feature_bands(
-        heightmap, spec.template_bank(), spec.h, spec.patch_spec(), progress=progress
+        heightmap, spec.template_bank(), spec.bandwidth, spec.patch_spec(), progress=progress
     )
     for rows, block in bands:
         out[rows] = model.cost_from_inputs(block.astype(np.float64))

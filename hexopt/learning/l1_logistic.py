@@ -165,13 +165,17 @@ class L1LogisticProblem:
             raise NotConvergedError(f"L1-LR with λ={lam}: {self.solver} failed: {exc}") from exc
         elapsed = time.perf_counter() - start
         status = str(self.problem.status)
-        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or self._w.value is None:
+        if (
+            status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
+            or self._w.value is None
+            or self._b.value is None
+        ):
             raise NotConvergedError(
                 f"L1-LR with λ={lam}: solver {self.solver} ended with status {status!r}",
                 hint="check the features for duplicates or scale, or try solver='SCS'",
             )
         w = np.asarray(self._w.value, dtype=float).copy()
-        b = float(self._b.value)
+        b = float(np.asarray(self._b.value).item())
         objective = l1_objective(w, b, self.x, self.y, self._lam.value)
         compile_time = float(self.problem.compilation_time or 0.0)
         return L1Fit(

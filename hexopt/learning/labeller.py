@@ -89,6 +89,9 @@ class Labeller:
         )
         self.figure: Any = None
         self.buttons: dict[str, Any] = {}
+        self._ax3d: Any = None
+        self._ax2d: Any = None
+        self._colorbar: Any = None
 
     # --- state ---------------------------------------------------------------------------------
 
@@ -146,6 +149,12 @@ class Labeller:
         """Handle a click on button ``name`` (one of :data:`BUTTONS`)."""
         self.label(BUTTONS[name])
 
+    def _clicked(self, name: str) -> Any:
+        def callback(_event: Any) -> None:
+            self.on_button(name)
+
+        return callback
+
     # --- drawing ---------------------------------------------------------------------------------
 
     def build_figure(self) -> Any:
@@ -160,7 +169,7 @@ class Labeller:
         for i, name in enumerate(BUTTONS):
             ax = fig.add_axes((0.22 + 0.2 * i, 0.03, 0.16, 0.08))
             button = Button(ax, name)
-            button.on_clicked(lambda _event, name=name: self.on_button(name))
+            button.on_clicked(self._clicked(name))
             self.buttons[name] = button
         fig.canvas.mpl_connect("key_press_event", self.on_key)
         self._colorbar = None

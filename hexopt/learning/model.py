@@ -87,8 +87,10 @@ class FeatureSpec:
         """
         from hexopt.features import template_bank
 
+        if self.bank is None:
+            raise ConfigError("bank", None, "raw-height models have no template bank")
         bank = template_bank(self.bank, self.patch_size)
-        checksum = float(bank.signature()["checksum"])
+        checksum = float(bank.signature()["checksum"])  # type: ignore[arg-type]
         if self.bank_checksum is not None and not np.isclose(checksum, self.bank_checksum):
             raise ModelMismatchError(
                 f"template bank {self.bank!r} has checksum {checksum}, the model was trained "
@@ -96,6 +98,13 @@ class FeatureSpec:
                 hint="retrain the model with this version of hexopt",
             )
         return bank
+
+    @property
+    def bandwidth(self) -> float:
+        """Kernel bandwidth ``h`` [m⁻²] of template features."""
+        if self.h is None:
+            raise ConfigError("h", None, "raw-height models have no kernel bandwidth")
+        return float(self.h)
 
     def check_resolution(self, resolution: float, what: str = "height map") -> None:
         """Raise :class:`ModelMismatchError` unless ``resolution`` equals the trained one."""
@@ -126,7 +135,7 @@ class FeatureSpec:
             return patches.reshape(patches.shape[0], -1)
         from hexopt.features import patch_features
 
-        return patch_features(patches, self.template_bank(), self.h)
+        return patch_features(patches, self.template_bank(), self.bandwidth)
 
 
 @dataclass(frozen=True, eq=False)

@@ -43,6 +43,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -119,7 +120,10 @@ class OracleConfig:
             **overrides: Other fields to set.
 
         """
-        values = {"foot_radius": float(robot.foot_radius), "mu": float(robot.mu)}  # type: ignore[attr-defined]
+        values: dict[str, Any] = {
+            "foot_radius": float(robot.foot_radius),  # type: ignore[attr-defined]
+            "mu": float(robot.mu),  # type: ignore[attr-defined]
+        }
         values.update(overrides)
         return cls(**values)
 
