@@ -273,7 +273,8 @@ class FootstepSearch:
     def _local(self, feet: NDArray[np.float64], body: NDArray[np.float64]) -> NDArray[np.float64]:
         """Points ``[B, ..., 3]`` [m] in the base frames of body poses ``[B, 6]``."""
         d = feet - body.reshape(len(body), *([1] * (feet.ndim - 2)), 6)[..., :3]
-        return np.einsum("bij,b...i->b...j", _rotations(body), d)
+        flat = d.reshape(len(body), -1, 3) @ _rotations(body)  # row vectors: (Rᵀ d)ᵀ = dᵀ R
+        return flat.reshape(d.shape)
 
     def _com(self, body: NDArray[np.float64]) -> NDArray[np.float64]:
         off = self.geom.com_offset
