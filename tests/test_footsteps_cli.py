@@ -80,3 +80,17 @@ def test_bad_problem_key_is_one_clear_line(tmp_path, capsys):
     assert main(["footsteps", str(problem), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     assert "gait.step_heigth" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_terrain_option_replaces_the_problem_terrain(tmp_path):
+    """--terrain FILE plans on that height map, and terrain.npz is a copy of it."""
+    from hexopt.terrain import make_terrain, save_terrain
+
+    steps = make_terrain("stairs", length=2.0, riser=0.03, n_steps=2)
+    save_terrain(steps, tmp_path / "steps.npz")
+    out = tmp_path / "out"
+    args = ["footsteps", str(write_problem(tmp_path)), "--terrain", str(tmp_path / "steps.npz")]
+    assert main([*args, "--out", str(out), "--quiet"]) == 0
+    assert np.array_equal(load_terrain(out / "terrain.npz").heights, steps.heights)
+    plan = FootstepPlan.load(out / "plan.json")
+    assert plan.phases[-1].footholds[:, 2].max() == pytest.approx(0.06)
