@@ -212,3 +212,24 @@ def test_user_png_terrain(tmp_path):
 
     with np.load(out / "terrain.npz") as used, np.load(npz) as given:
         np.testing.assert_allclose(used["heights"], given["heights"], atol=0.02 / 255)
+
+
+def test_not_converged_is_reported_and_never_written_as_success(tmp_path):
+    """An NLP stopped after 2 iterations: exit 4, verdict not-converged, no trajectory.npz."""
+    import json
+
+    text = (problems_dir() / "flat.toml").read_text() + "\n[trajopt]\nmax_iter = 2\n"
+    problem = tmp_path / "short.toml"
+    problem.write_text(text)
+    out = tmp_path / "out"
+    result = hexopt(
+        "plan", str(problem), "--goal", "0.2", "0", "--out", str(out), "--pictures", "none",
+        "--quiet", cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 4, result.stdout + result.stderr
+    assert "FAILED: the trajectory NLP did not converge" in result.stdout
+    report = json.loads((out / "report.json").read_text())
+    assert report["summary"]["verdict"] == "not-converged"
+    assert report["solver"]["converged"] is False and report["solver"]["iterations"] <= 3
+    assert (out / "trajectory.rejected.npz").is_file()
+    assert not (out / "trajectory.npz").exists()

@@ -85,17 +85,47 @@ class _Clock:
     echo: Callable[[str], None]
     total: int
     stages: list[StageTime] = field(default_factory=list)
+    ticking: bool = False
 
     @contextmanager
-    def stage(self, name: str) -> Iterator[dict[str, str]]:
+    def stage(self, name: str, *, tick: bool = False) -> Iterator[dict[str, str]]:
+        """Time a stage; with ``tick`` (and ``ticking``) show its elapsed time while it runs."""
         note: dict[str, str] = {"note": ""}
         self.echo(f"[{len(self.stages) + 1}/{self.total}] {name} ...")
         start = time.perf_counter()
-        yield note
+        with _elapsed_bar(name, enabled=tick and self.ticking):
+            yield note
         seconds = time.perf_counter() - start
         self.stages.append(StageTime(name, seconds, note["note"]))
         extra = f"  {note['note']}" if note["note"] else ""
         self.echo(f"      {name} done in {seconds:.2f} s{extra}")
+
+
+@contextmanager
+def _elapsed_bar(name: str, *, enabled: bool) -> Iterator[None]:
+    """A tqdm line that shows the elapsed time of a stage that reports no progress of its own."""
+    if not enabled:
+        yield
+        return
+    import threading
+
+    from tqdm import tqdm
+
+    bar = tqdm(desc=f"      {name}", bar_format="{desc}: {elapsed} elapsed", leave=False)
+    stop = threading.Event()
+
+    def refresh() -> None:
+        while not stop.wait(1.0):
+            bar.refresh()
+
+    thread = threading.Thread(target=refresh, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+        bar.close()
 
 
 # --- problem overrides and input checks --------------------------------------------------------
@@ -224,7 +254,7 @@ def run_problem(
         raise ConfigError("pictures", pictures, f"must be one of {', '.join(PICTURE_LEVELS)}")
     out_dir = prepare_output(problem.output_dir)
     say = echo or _stderr
-    clock = _Clock(say, total=7 if pictures != "none" else 6)
+    clock = _Clock(say, total=7 if pictures != "none" else 6, ticking=progress)
     with clock.stage("terrain") as note:
         terrain = problem.build_terrain()
         note["note"] = f"{terrain.nx} x {terrain.ny} cells at {terrain.resolution * 100:g} cm"
@@ -242,7 +272,7 @@ def run_problem(
     with clock.stage("footsteps") as note:
         plan = _plan_footsteps(problem, terrain, costmap, robot, progress)
         note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
-    with clock.stage("trajectory NLP") as note:
+    with clock.stage("trajectory NLP", tick=True) as note:
         from hexopt.trajopt.optimize import optimize_plan
 
         result = optimize_plan(plan, terrain, robot, problem.trajopt)
@@ -253,7 +283,7 @@ def run_problem(
             f"{facts.get('iterations', '?')} iterations"
         ).strip()
     trajectory = getattr(result, "trajectory", None)
-    with clock.stage("verification") as note:
+    with clock.stage("verification", tick=True) as note:
         report = None
         if trajectory is not None:
             from hexopt.verify.verify import verify_trajectory
