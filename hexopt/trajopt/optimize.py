@@ -59,6 +59,16 @@ class TrajoptResult:
     diagnosis: Diagnosis | None = None
 
     @property
+    def build_time(self) -> float:
+        """Schedule, guess, transcription and solver set-up time [s]."""
+        return float(sum(self.times.get(k, 0.0) for k in ("schedule", "guess", "build", "setup")))
+
+    @property
+    def solve_time(self) -> float:
+        """Wall time of the solve [s]."""
+        return float(self.times.get("solve", float("nan")))
+
+    @property
     def infeasible(self) -> bool:
         """Whether the elastic diagnosis found limits the plan cannot meet."""
         return self.diagnosis is not None and self.diagnosis.infeasible

@@ -2,9 +2,10 @@
 
 The dense copy follows the same integration rule as the NLP (constant tangent-space
 acceleration per interval, ``pinocchio.integrate``), so it is exact, not an approximation.
-Dense forces are linear between knots for feet in contact at both ends and zero otherwise;
-dense torques are the joint rows of ``RNEA − Σ Jᵀf`` with those forces (the base rows hold
-exactly only at the knots, where the NLP enforces them).
+Dense forces: for feet in contact at both ends of an interval, the forces nearest the linear
+interpolation of the knot forces that realise the base rows of the dynamics at that sample
+inside the friction pyramid (:mod:`hexopt.trajopt.dense_forces`); zero on feet in the air.
+Dense torques are the joint rows of ``RNEA − Σ Jᵀf`` with those forces.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from numpy.typing import NDArray
 from hexopt.io.trajectory_file import INTEGRATION_RULE, Trajectory, TrajectoryGrid
 from hexopt.paths import relative_to_repo
 from hexopt.terrain.heightmap import HeightMap
+from hexopt.trajopt.dense_forces import distribute_forces
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
 from hexopt.trajopt.transcription import WalkingNLP
@@ -40,27 +42,59 @@ def decode(nlp: WalkingNLP, w: NDArray[np.float64], n_feet: int) -> dict[str, ND
 
 
 def _frame_quantities(
-    model: pin.Model, q: NDArray, v: NDArray, a: NDArray, forces: NDArray, foot_ids: list[int]
-) -> tuple[NDArray, NDArray, NDArray]:
+    model: pin.Model,
+    q: NDArray,
+    v: NDArray,
+    a: NDArray,
+    forces: NDArray,
+    stance: NDArray,
+    foot_ids: list[int],
+    normals: NDArray,
+    mu: float,
+    min_normal: float,
+) -> tuple[NDArray, NDArray, NDArray, NDArray, int]:
+    """Dense forces realising the base wrench (see :mod:`dense_forces`), torques, feet, CoM."""
     data = model.createData()
     tau = np.zeros((len(q), model.nv - 6))
     feet = np.zeros((len(q), len(foot_ids), 3))
     com = np.zeros((len(q), 3))
+    out_forces = forces.copy()
+    failed = 0
     for k in range(len(q)):
         gen = pin.rnea(model, data, q[k], v[k], a[k]).copy()
         pin.computeJointJacobians(model, data, q[k])
         pin.updateFramePlacements(model, data)
+        jac = np.array(
+            [pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in foot_ids]
+        )
+        down = np.flatnonzero(stance[k])
+        found = distribute_forces(
+            jac[down][:, :, :6], gen[:6], normals[k, down], forces[k, down], mu, min_normal
+        )
+        if found is None:
+            failed += 1
+        else:
+            out_forces[k, down] = found
         for i, fid in enumerate(foot_ids):
-            jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-            gen -= jac.T @ forces[k, i]
+            gen -= jac[i].T @ out_forces[k, i]
             feet[k, i] = data.oMf[fid].translation
         tau[k] = gen[6:]
         com[k] = pin.centerOfMass(model, data, q[k], False)
-    return tau, feet, com
+    return out_forces, tau, feet, com, failed
 
 
-def dense_grid(robot: Any, knots: TrajectoryGrid, per_interval: int) -> TrajectoryGrid:
-    """Resample the knot grid with ``per_interval`` samples per interval (plus the last knot)."""
+def dense_grid(
+    robot: Any,
+    knots: TrajectoryGrid,
+    per_interval: int,
+    terrain: HeightMap,
+    mu: float,
+    min_normal: float,
+) -> tuple[TrajectoryGrid, int]:
+    """Resample the knot grid with ``per_interval`` samples per interval (plus the last knot).
+
+    Returns the grid and the number of samples whose forces could not be made consistent.
+    """
     model = robot.model
     rows: dict[str, list[Any]] = {name: [] for name in ("t", "q", "v", "a", "forces", "contact",
                                                         "footholds")}  # fmt: skip
@@ -88,10 +122,13 @@ def dense_grid(robot: Any, knots: TrajectoryGrid, per_interval: int) -> Trajecto
             rows["footholds"].append(knots.footholds[k])
     arrays = {key: np.asarray(value) for key, value in rows.items()}
     foot_ids = list(robot.foot_frame_ids)
-    tau, feet, com = _frame_quantities(
-        model, arrays["q"], arrays["v"], arrays["a"], arrays["forces"], foot_ids
-    )
-    return TrajectoryGrid(tau=tau, feet=feet, com=com, **arrays)
+    normals = terrain.normal(arrays["footholds"][..., 0], arrays["footholds"][..., 1])
+    forces, tau, feet, com, failed = _frame_quantities(
+        model, arrays["q"], arrays["v"], arrays["a"], arrays["forces"], arrays["contact"],
+        foot_ids, normals, mu, min_normal,
+    )  # fmt: skip
+    arrays["forces"] = forces
+    return TrajectoryGrid(tau=tau, feet=feet, com=com, **arrays), failed
 
 
 def make_trajectory(
@@ -118,9 +155,12 @@ def make_trajectory(
         com=decoded["com"],
         footholds=schedule.footholds,
     )
+    dense, failed = dense_grid(
+        robot, knots, dense_per_interval, terrain, mu, options.min_normal_force
+    )
     return Trajectory(
         knots=knots,
-        dense=dense_grid(robot, knots, dense_per_interval),
+        dense=dense,
         joint_names=tuple(robot.joint_names),
         foot_names=tuple(robot.foot_frames),
         robot=robot_spec,
@@ -138,5 +178,5 @@ def make_trajectory(
             "com_margin": options.com_margin,
             "friction": options.friction,
         },
-        solver=solver_stats,
+        solver=solver_stats | {"dense_force_failures": failed},
     )

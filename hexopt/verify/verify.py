@@ -8,6 +8,7 @@ and ask OSQP for contact forces of their own.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -134,6 +135,10 @@ def verify_trajectory(
     start = time.perf_counter()
     out += _dense_checks(trajectory, robot, foot_ids, dense_per_interval, v_lim)
     times["dense"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    out += _dense_copy_checks(trajectory, model, foot_ids, weight, tau_lim)
+    times["dense_copy"] = time.perf_counter() - start
 
     start = time.perf_counter()
     out += _integration_checks(trajectory, model)
@@ -287,3 +292,32 @@ def _force_qp_check(trajectory: Trajectory, dyn: Any, normals: np.ndarray, weigh
         where=f"knot {k}, t={kn.t[k]:.3f} s",
         description="OSQP: friction-cone forces from (q, v, a) alone realising the base wrench",
     )
+
+
+def _dense_copy_checks(
+    trajectory: Trajectory, model: pin.Model, foot_ids: list[int], weight: float, tau_lim: Any
+) -> list[Check]:
+    """The file's dense copy satisfies the dynamics, contact and torque checks too."""
+    de = trajectory.dense
+    dyn = evaluate_grid(model, de.q, de.v, de.a, de.forces, foot_ids)
+    normals = _normals(trajectory, de.footholds)
+    found = [checks.base_wrench(de.t, dyn.residual, weight, WRENCH_REL_TOL)]
+    found += checks.contact_forces(
+        de.t,
+        de.forces,
+        de.contact,
+        normals,
+        trajectory.mu,
+        float(trajectory.settings.get("min_normal_force", 0.0)),
+        FORCE_TOL * weight,
+        trajectory.foot_names,
+    )
+    found.append(
+        checks.ratio_limit(
+            "torque_limits", de.t, dyn.residual[:, 6:], tau_lim, trajectory.joint_names, ""
+        )
+    )
+    return [
+        replace(c, name=f"dense_{c.name}", description=f"dense copy: {c.description}".strip())
+        for c in found
+    ]

@@ -30,6 +30,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--repeats", type=int, default=5, help="timed solves per solver (5)")
     parser.add_argument("--max-iter", type=int, default=300, help="solver iteration limit")
     parser.add_argument(
+        "--sqp-max-iter", type=int, default=30, help="iteration limit of sqpmethod (30)"
+    )
+    parser.add_argument(
         "--solvers",
         default=",".join(SOLVER_CHOICES),
         help=f"comma-separated subset of {', '.join(SOLVER_CHOICES)}",
@@ -52,7 +55,7 @@ def _one_solver(name: str, plan: Any, terrain: Any, robot: Any, args: argparse.N
         solver=solver_name,
         qp_solver=qp or "qpoases",
         knots_per_phase=args.knots_per_phase,
-        max_iter=args.max_iter,
+        max_iter=args.sqp_max_iter if solver_name == "sqpmethod" else args.max_iter,
         diagnose=False,
     )
     prepared = prepare_problem(plan, terrain, robot, options)

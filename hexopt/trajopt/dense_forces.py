@@ -1,0 +1,68 @@
+r"""Contact forces of the dense resample that realise the dynamics between knots.
+
+The NLP enforces the base rows of the inverse dynamics at the knots only. Between knots the
+motion follows the integration rule exactly, so the base wrench ``RNEA_b(q, v, a)`` it needs is
+known; here each dense sample gets the forces closest to the linear interpolation of the knot
+forces that realise it inside the friction pyramid (the NLP's model) with the minimum normal
+force, by a small OSQP QP:
+
+.. math:: \min_f \lVert f - f_{lin} \rVert^2 \ \text{s.t.}\ J_b^\top f = \mathrm{RNEA}_b,\
+    f \in \mathcal{K}, \ f_n \ge f_{min}
+
+A sample whose QP has no solution keeps the interpolated forces and is counted in ``failed``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from hexopt.trajopt.blocks import tangent_basis
+
+
+def _cone_rows(normal: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
+    t1, t2 = tangent_basis(normal)
+    m = mu / np.sqrt(2.0)
+    return np.vstack([normal, m * normal - t1, m * normal + t1, m * normal - t2, m * normal + t2])
+
+
+def distribute_forces(
+    base_jacobians: NDArray[np.float64],
+    base_rnea: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    target: NDArray[np.float64],
+    mu: float,
+    min_normal: float,
+) -> NDArray[np.float64] | None:
+    """Forces ``[ns, 3]`` realising ``base_rnea`` [6] nearest ``target``, or None if none exist.
+
+    Args:
+        base_jacobians: ``[ns, 3, 6]`` base columns of the stance feet's linear Jacobians.
+        base_rnea: Base rows of RNEA(q, v, a) [N, N·m].
+        normals: ``[ns, 3]`` unit terrain normals.
+        target: ``[ns, 3]`` forces to stay close to [N].
+        mu: Friction coefficient.
+        min_normal: Minimum normal force [N].
+    """
+    ns = len(target)
+    if ns == 0:
+        return None
+    eq = np.hstack([base_jacobians[i].T for i in range(ns)])
+    cone = sp.block_diag([_cone_rows(normals[i], mu) for i in range(ns)])
+    a_all = sp.vstack([sp.csc_matrix(eq), cone]).tocsc()
+    lower = np.r_[base_rnea, np.tile([min_normal, 0.0, 0.0, 0.0, 0.0], ns)]
+    upper = np.r_[base_rnea, np.full(5 * ns, np.inf)]
+    solver = osqp.OSQP()
+    solver.setup(
+        sp.identity(3 * ns, format="csc"), -target.ravel(), a_all, lower, upper,
+        verbose=False, eps_abs=1e-10, eps_rel=1e-10, max_iter=20000, polishing=True,
+    )  # fmt: skip
+    result = solver.solve(raise_error=False)
+    if result.x is None or not np.all(np.isfinite(result.x)):
+        return None
+    forces = result.x.reshape(ns, 3)
+    if np.abs(eq @ result.x - base_rnea).max() > 1e-6 * max(1.0, np.abs(base_rnea).max()):
+        return None
+    return forces
