@@ -106,7 +106,9 @@ def test_seed_tables_write_markdown_csv_figure_and_json(tmp_path):
         assert (tmp_path / name).stat().st_size > 0
     with open(tmp_path / "table2.csv") as stream:
         rows = list(csv.DictReader(stream))
-    assert len(rows) == len(record["table2"]) == 2 * 2 * 2  # blocks × node sizes × banks
+    # templates only: classifier; + incoming: classifier and regressor; × node sizes × banks
+    assert len(rows) == len(record["table2"]) == 3 * 2 * 2
+    assert {r["task"] for r in rows} == {"classifier", "regressor"}
     assert "test acc. (20)" in (tmp_path / "table1.md").read_text()
     assert "Wilson" in (tmp_path / "tables.md").read_text()
 

@@ -227,39 +227,52 @@ def table1(split: Split, config: ExperimentConfig) -> tuple[list[dict[str, Any]]
 def table2(
     split: Split, config: ExperimentConfig, progress: bool = True
 ) -> tuple[list[dict[str, Any]], dict]:
-    """Run Table 2 (random forests); returns its rows and the models by key."""
+    """Run Table 2 (random forests); returns its rows and the models by key.
+
+    The classifier learns the ±1 labels. With incoming patches (which carry the oracle's
+    continuous cost) a regressor on that cost is also grown; its label is ``cost > 0.5``.
+    """
     rows, models = [], {}
     blocks = [0] + ([config.forest_incoming] if config.forest_incoming else [])
     for n in blocks:
-        for leaf in config.node_sizes:
-            for bank in config.banks:
-                templates = template_patches(bank)
-                train = templates + split.incoming.subset(np.arange(n)) if n else templates
-                check_split(train, [split.test_small, split.test_large], split.heightmaps)
-                forest = ForestConfig(
-                    n_trees=config.n_trees,
-                    min_samples_leaf=leaf,
-                    seed=config.seed,
-                    n_jobs=config.n_jobs,
-                )
-                model = train_forest(train, "classifier", forest, progress=progress)
-                models[(bank, leaf, n)] = model
-                rows.append(
-                    {
-                        "node_size": leaf,
-                        "templates": len(templates),
-                        "incoming": n,
-                        "n_train": len(train),
-                        "train_acc": accuracy(model.predict(train.patches), train.labels),
-                        **_test_columns(
-                            "test20", model.predict(split.test_small.patches), split.test_small
-                        ),
-                        **_test_columns(
-                            "test_large", model.predict(split.test_large.patches), split.test_large
-                        ),
-                    }
-                )
+        tasks = ("classifier", "regressor") if n else ("classifier",)
+        for task in tasks:
+            for leaf in config.node_sizes:
+                for bank in config.banks:
+                    templates = template_patches(bank)
+                    train = templates + split.incoming.subset(np.arange(n)) if n else templates
+                    check_split(train, [split.test_small, split.test_large], split.heightmaps)
+                    forest = ForestConfig(
+                        n_trees=config.n_trees,
+                        min_samples_leaf=leaf,
+                        seed=config.seed,
+                        n_jobs=config.n_jobs,
+                    )
+                    model = train_forest(train, task, forest, progress=progress)
+                    models[(bank, leaf, n) if task == "classifier" else (bank, leaf, n, task)] = (
+                        model
+                    )
+                    rows.append(_forest_row(model, task, leaf, len(templates), n, train, split))
     return rows, models
+
+
+def _forest_row(
+    model: Any, task: str, leaf: int, n_templates: int, n: int, train: PatchSet, split: Split
+) -> dict[str, Any]:
+    row = {
+        "task": task,
+        "node_size": leaf,
+        "templates": n_templates,
+        "incoming": n,
+        "n_train": len(train),
+        "train_acc": accuracy(model.predict(train.patches), train.labels),
+        **_test_columns("test20", model.predict(split.test_small.patches), split.test_small),
+        **_test_columns("test_large", model.predict(split.test_large.patches), split.test_large),
+    }
+    if task == "regressor":
+        predicted = model.cost(split.test_large.patches)
+        row["test_large_cost_corr"] = float(np.corrcoef(predicted, split.test_large.costs)[0, 1])
+    return row
 
 
 def baselines(split: Split) -> dict[str, Any]:

@@ -34,6 +34,7 @@ TABLE1_COLUMNS = (
     ("nonzero_weights", "non-zero w"),
 )
 TABLE2_COLUMNS = (
+    ("task", "forest"),
     ("node_size", "node size"),
     ("templates", "training templates"),
     ("incoming", "+ incoming"),
@@ -41,6 +42,7 @@ TABLE2_COLUMNS = (
     ("train_acc", "training acc."),
     ("test20", "test acc. (20)"),
     ("test_large", "test acc. (large)"),
+    ("test_large_cost_corr", "cost corr. (large)"),
 )
 
 
@@ -50,7 +52,11 @@ def _cell(row: dict[str, Any], key: str) -> str:
             f"{100 * row[f'{key}_acc']:.1f} % [{100 * row[f'{key}_ci_low']:.0f}, "
             f"{100 * row[f'{key}_ci_high']:.0f}]"
         )
+    if key not in row:
+        return "—"
     value = row[key]
+    if key.endswith("_corr"):
+        return f"{value:.2f}"
     if key.endswith("_acc"):
         return f"{100 * value:.1f} %"
     return str(value)
@@ -69,7 +75,8 @@ def markdown_table(rows: list[dict[str, Any]], columns: tuple[tuple[str, str], .
 def csv_table(rows: list[dict[str, Any]]) -> str:
     """Format ``rows`` as CSV with every field (accuracies as fractions, CI bounds apart)."""
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    fields = list(dict.fromkeys(key for row in rows for key in row))
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n", restval="")
     writer.writeheader()
     writer.writerows(rows)
     return buffer.getvalue()
@@ -99,7 +106,11 @@ def _overlap(a: dict[str, Any], b: dict[str, Any], key: str) -> bool:
 def observations(rows1: list[dict], rows2: list[dict], base: dict[str, Any]) -> str:
     """Plain-language findings read off the numbers (not written by hand)."""
     labelled = [(f"L1-LR {r['features']} + {r['incoming']}", r) for r in rows1] + [
-        (f"forest node {r['node_size']}, {r['templates']} templates + {r['incoming']}", r)
+        (
+            f"forest {r['task']} node {r['node_size']}, {r['templates']} templates + "
+            f"{r['incoming']}",
+            r,
+        )
         for r in rows2
     ]
     ranked = sorted(labelled, key=lambda item: -item[1]["test_large_acc"])
