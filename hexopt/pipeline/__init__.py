@@ -5,14 +5,19 @@ command line's overrides (``--terrain``, ``--goal``, ``--out``).
 """
 
 from hexopt.pipeline.outputs import OUTPUT_FILES, prepare_output, publish, staging_dir
-from hexopt.pipeline.report import StageTime, count_steps, run_report, run_summary
+from hexopt.pipeline.report import (
+    StageTime,
+    count_steps,
+    format_summary,
+    run_report,
+    run_summary,
+)
 from hexopt.pipeline.run import (
     PICTURE_LEVELS,
     PipelineResult,
     check_endpoints,
     customise_problem,
     footprint_margins,
-    format_summary,
     run_problem,
     standing_feet,
 )

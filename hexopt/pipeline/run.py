@@ -372,34 +372,3 @@ def _plan_footsteps(
             terrain_file="terrain.npz",
             progress=bar,
         )
-
-
-def format_summary(result: PipelineResult) -> str:
-    """Format the one-screen summary ``hexopt plan`` prints (route, plan, times, verdict)."""
-    s = result.summary
-    solver = s["solver"]
-    lines = [
-        f"problem    {s['problem']}  ({s['robot']} on {str(s['terrain']).split('(')[0]})",
-        f"route      ({s['start'][0]:.2f}, {s['start'][1]:.2f}) -> ({s['goal'][0]:.2f}, "
-        f"{s['goal'][1]:.2f}) m: {s['distance']:.2f} m, body moved {s['distance_travelled']:.2f} m",
-        f"plan       {s['phases']} phases, {s['steps']} steps, {s['duration']:.2f} s of walking",
-        f"solver     {solver.get('solver', '?')}: {solver.get('status', '?')}, "
-        f"{solver.get('iterations', '?')} iterations",
-        "stages     " + ", ".join(f"{t.name} {t.seconds:.2f} s" for t in result.stages),
-        f"total      {sum(t.seconds for t in result.stages):.2f} s",
-    ]
-    if result.verification is not None:
-        failed = [c.name for c in result.verification.failed]
-        checks = len(result.verification.to_dict().get("checks", [])) or "all"
-        lines.append(
-            "verify     "
-            + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
-        )
-    lines.append(f"output     {result.out_dir}/ ({', '.join(result.files)})")
-    verdict = {
-        "verified": "OK: converged and verified",
-        "not-converged": "FAILED: the trajectory NLP did not converge",
-        "verification-failed": "FAILED: the trajectory did not pass verification",
-    }[result.verdict]
-    lines.append(f"verdict    {verdict}")
-    return "\n".join(lines)
