@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -159,3 +160,29 @@ def test_publish_creates_the_folder_by_rename(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert out.stat().st_mode & 0o777 == 0o777 & ~umask
+
+
+def test_json_safe_makes_report_values_writable():
+    """Numpy scalars/arrays become Python values, NaN a string, unknown objects their str."""
+    import json
+
+    from hexopt.pipeline.report import json_safe
+
+    value = {"a": np.float64(1.5), "b": np.arange(3), "c": float("nan"), "d": Path("x"), 1: (2,)}
+    safe = json_safe(value)
+    assert safe == {"a": 1.5, "b": [0, 1, 2], "c": "nan", "d": "x", "1": [2]}
+    json.dumps(safe, allow_nan=False)
+
+
+def test_count_steps_counts_swing_legs():
+    """A plan's steps are its swing legs summed over phases (an all-feet-down phase adds none)."""
+    from hexopt.footsteps.plan import BodyPose, FootstepPlan, Phase
+    from hexopt.pipeline import count_steps
+
+    feet = np.zeros((3, 3))
+    body = BodyPose((0.0, 0.0, 0.2))
+    phases = tuple(
+        Phase(0.5, swing, feet, np.zeros(3), body, 0.05) for swing in [("a", "b"), (), ("c",)]
+    )
+    plan = FootstepPlan("r", ("a", "b", "c"), feet, body, phases, "t.npz", 0.8, {})
+    assert count_steps(plan) == 3
