@@ -183,47 +183,40 @@ class TrajoptOptions:
             ProblemFileError: unknown key, wrong type or out-of-range value (``key`` names it).
 
         """
-        if not isinstance(table, dict):
-            raise ProblemFileError(source, "[trajopt] must be a table", key="trajopt")
-        known = {f.name for f in fields(TrajoptOptions)}
-        unknown = sorted(set(table) - known)
-        if unknown:
-            raise ProblemFileError(
-                source,
-                f"unknown key trajopt.{unknown[0]}",
-                key=f"trajopt.{unknown[0]}",
-                hint=f"known keys: {', '.join(sorted(known))}",
-            )
-        values = dict(table)
+        values = dict(_checked_table(table, TrajoptOptions, "trajopt", source))
         if "weights" in values:
-            values["weights"] = _weights_from_dict(values["weights"], source)
-        try:
-            return TrajoptOptions(**values)
-        except ConfigError as error:
-            raise ProblemFileError(
-                source, error.message, key=f"trajopt.{error.field}", hint=error.hint
-            ) from error
+            weights = values["weights"]
+            if not isinstance(weights, CostWeights):
+                values["weights"] = _build(
+                    CostWeights, _checked_table(weights, CostWeights, "trajopt.weights", source),
+                    "trajopt", source,
+                )  # fmt: skip
+        return _build(TrajoptOptions, values, "trajopt", source)
 
 
-def _weights_from_dict(table: Any, source: str | Path) -> CostWeights:
-    if isinstance(table, CostWeights):
-        return table
+def _checked_table(table: Any, cls: type, prefix: str, source: str | Path) -> dict[str, Any]:
+    """Return ``table`` if it is a dict whose keys are all fields of ``cls``."""
     if not isinstance(table, dict):
-        raise ProblemFileError(source, "trajopt.weights must be a table", key="trajopt.weights")
-    known = {f.name for f in fields(CostWeights)}
+        raise ProblemFileError(source, f"[{prefix}] must be a table", key=prefix)
+    known = {f.name for f in fields(cls)}
     unknown = sorted(set(table) - known)
     if unknown:
         raise ProblemFileError(
             source,
-            f"unknown key trajopt.weights.{unknown[0]}",
-            key=f"trajopt.weights.{unknown[0]}",
-            hint=f"known weights: {', '.join(sorted(known))}",
+            f"unknown key {prefix}.{unknown[0]}",
+            key=f"{prefix}.{unknown[0]}",
+            hint=f"known keys: {', '.join(sorted(known))}",
         )
+    return table
+
+
+def _build(cls: type, values: dict[str, Any], prefix: str, source: str | Path) -> Any:
+    """Construct ``cls(**values)``, turning a ConfigError into a ProblemFileError."""
     try:
-        return CostWeights(**table)
+        return cls(**values)
     except ConfigError as error:
         raise ProblemFileError(
-            source, error.message, key=f"trajopt.{error.field}", hint=error.hint
+            source, error.message, key=f"{prefix}.{error.field}", hint=error.hint
         ) from error
 
 

@@ -157,6 +157,8 @@ def run_solver(
     stats = solver.stats()
     status = status_error or str(stats.get("return_status", "unknown"))
     success = bool(stats.get("success", False)) and not status_error
+    if status.lstrip("-").isdigit():  # fatrop reports a bare return code
+        status = f"{'Success' if success else 'Failure'} (return code {status})"
     iterations = int(stats.get("iter_count", -1))
     name = options.solver if options.solver != "sqpmethod" else f"sqpmethod/{options.qp_solver}"
     keep = {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str))}
