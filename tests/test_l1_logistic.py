@@ -95,3 +95,18 @@ def test_bad_training_data_raises_clear_errors():
         fit_l1_logistic(x, y, -1.0)
     with pytest.raises(SolverNotFoundError):
         L1LogisticProblem(x, y, solver="NO_SUCH_SOLVER")
+
+
+@pytest.mark.benchmark
+def test_l1lr_benchmark_runs_and_its_objectives_agree():
+    """`hexopt bench l1lr` (tiny sizes) times three paths and its objectives agree to 1e-4."""
+    import argparse
+
+    from hexopt.commands.bench import _benchmark_files, _load
+
+    module = _load("l1lr", _benchmark_files()["l1lr"])
+    parser = argparse.ArgumentParser()
+    module.add_arguments(parser)
+    result = module.run(parser.parse_args(["--patches", "100", "--lams", "3"]))
+    assert result["objectives_agree_1e-4"] and len(result["path"]) == 3
+    assert result["cvxpy_path_s"] > 0 and result["sklearn_path_s"] > 0
