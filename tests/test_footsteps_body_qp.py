@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hexopt.footsteps.body_qp import feet_in_base, refine_body_pose, rotation_zyx
+from hexopt.footsteps.body_qp import com_xy, feet_in_base, refine_body_pose, rotation_zyx
 from hexopt.footsteps.support import stability_margin
 from hexopt.footsteps.walker import LegGeometry
 from hexopt.robot import load_robot
@@ -73,6 +73,19 @@ def test_accepted_pose_is_always_feasible(robot, geom, dx, dy, slope, dz):
     local = feet_in_base(feet, pose.position, pose.rpy)
     for k, leg in enumerate(geom.leg_names):
         assert robot.leg_ik(leg, local[k]).reachable
-    com = pose.position[:2] + geom.com_offset[:2]
+    com = com_xy(geom, feet, pose.position, pose.rpy)
     for stance in (TRIPOD_A, ~TRIPOD_A):
         assert stability_margin(feet, stance, com) >= 0.02 - 1e-6
+
+
+def test_com_model_follows_the_legs(robot, geom):
+    """The linear CoM model matches Pinocchio's CoM within 2 mm when a tripod steps 10 cm."""
+    feet = geom.nominal_feet.copy()
+    feet[TRIPOD_A, 0] += 0.10
+    q = np.array(robot.standing_configuration(), dtype=float)
+    for leg, target in zip(geom.leg_names, feet):
+        q[robot.leg_q_indices(leg)] = robot.leg_ik(leg, target).q
+    exact = np.asarray(robot.com(q)) - q[:3]
+    shift = exact - geom.com_offset
+    assert shift[0] > 0.01  # the legs' mass moves the CoM noticeably
+    assert geom.com_in_base(feet) == pytest.approx(exact, abs=2e-3)

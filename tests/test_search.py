@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
+from scipy.spatial.transform import Rotation
 
 from hexopt.errors import PlanningError
 from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
@@ -42,9 +43,16 @@ def new_footholds(plan):
     return np.array([p.footholds[idx[leg]] for p in plan.phases for leg in p.swing_legs])
 
 
-def com_xy(geom, body):
-    R = rotation_zyx(*body.rpy)
-    return (np.asarray(body.position) + R @ geom.com_offset)[:2]
+def true_com_xy(robot, feet, body):
+    """Ground projection of the robot's own CoM (Pinocchio) with every leg on its foothold."""
+    position, rpy = np.asarray(body.position), np.asarray(body.rpy)
+    local = feet_in_base(feet, position, rpy)
+    q = np.array(robot.standing_configuration(), dtype=float)
+    for leg, target in zip(robot.leg_names, local):
+        q[robot.leg_q_indices(leg)] = robot.leg_ik(leg, target).q
+    q[:3] = position
+    q[3:7] = Rotation.from_matrix(rotation_zyx(*rpy)).as_quat()  # x, y, z, w
+    return np.asarray(robot.com(q))[:2]
 
 
 def hull_margin(points, p):
@@ -65,7 +73,8 @@ def check_plan(plan, robot, geom, hm, goal):
             local = feet_in_base(feet, np.asarray(body.position), np.asarray(body.rpy))
             for j, leg in enumerate(legs):
                 assert robot.leg_ik(leg, local[j]).reachable, f"phase {k}: {leg} unreachable"
-            assert hull_margin(feet[stance], com_xy(geom, body)) >= MARGIN - 1e-6
+            # The search's CoM model is linear in the feet: allow its 2 mm error.
+            assert hull_margin(feet[stance], true_com_xy(robot, feet, body)) >= MARGIN - 2e-3
         d = np.linalg.norm(phase.footholds[:, None, :2] - phase.footholds[None, :, :2], axis=-1)
         np.fill_diagonal(d, np.inf)
         assert d.min() >= 0.08 - 1e-9
@@ -217,9 +226,9 @@ def test_swing_arcs_clear_a_wall(robot, geom):
     goal = Goal(1.0, 0.0, 0.1)
     gait = make_gait(GaitOptions(step_height=0.1), robot.leg_names, robot.hip_positions)
     cost = geometric_cost(hm)
-    plan = plan_footsteps(hm, cost, None, geom, gait, (0, 0, 0), goal, PlannerOptions(stride=0.2))
+    plan = plan_footsteps(hm, cost, None, geom, gait, (0, 0, 0), goal, PlannerOptions(stride=0.22))
     assert (plan.phases[-1].footholds[:, 0] > 0.52).all()
     assert arc_clearance(plan, hm, 0.1) >= -1e-9
     low = make_gait(GaitOptions(step_height=0.04), robot.leg_names, robot.hip_positions)
     with pytest.raises(PlanningError, match="no reachable foothold|left behind"):
-        plan_footsteps(hm, cost, None, geom, low, (0, 0, 0), goal, PlannerOptions(stride=0.2))
+        plan_footsteps(hm, cost, None, geom, low, (0, 0, 0), goal, PlannerOptions(stride=0.22))

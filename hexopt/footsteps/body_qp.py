@@ -36,7 +36,7 @@ from hexopt.footsteps.walker import LegGeometry
 
 #: Trust region of the linearisation: |dx|, |dy|, |dz| [m] and |roll|, |pitch| [rad].
 DELTA_MAX = np.array([0.03, 0.03, 0.03, 0.3, 0.3])
-W_WORKSPACE, W_COM, W_LEVEL, W_HEIGHT, W_REG = 1.0, 4.0, 0.05, 4.0, 1e-4
+W_WORKSPACE, W_COM, W_LEVEL, W_HEIGHT, W_REG = 1.0, 4.0, 2.0, 4.0, 1e-4
 
 
 def rotation_zyx(roll: float, pitch: float, yaw: float) -> NDArray[np.float64]:
@@ -81,11 +81,20 @@ class RefinedPose:
     margin: float
 
 
-def com_xy(geom: LegGeometry, position: NDArray[np.float64], yaw: float) -> NDArray[np.float64]:
-    """Ground projection [m] of the centre of mass for a level body at ``position``, ``yaw``."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    off = geom.com_offset
-    return np.asarray(position)[:2] + np.array([c * off[0] - s * off[1], s * off[0] + c * off[1]])
+def com_xy(
+    geom: LegGeometry,
+    feet: NDArray[np.float64],
+    position: NDArray[np.float64],
+    rpy: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Return the ground projection [m] of the centre of mass for a whole stance.
+
+    The feet are on ``feet`` (world) and the base at ``position``, ``rpy``; the legs' share of
+    the mass moves with the feet (:meth:`LegGeometry.com_in_base`).
+    """
+    rotation = rotation_zyx(*rpy)
+    local = geom.com_in_base(feet_in_base(feet, position, rpy))
+    return (np.asarray(position) + rotation @ local)[:2]
 
 
 def terrain_attitude(feet: NDArray[np.float64], yaw: float) -> tuple[float, float, float, float]:
@@ -144,7 +153,7 @@ def refine_body_pose(
     plane_z = float(np.mean(feet[:, 2]) + a * (position[0] - feet[:, 0].mean()))
     plane_z += b * (position[1] - feet[:, 1].mean())
     z_target = plane_z + geom.body_height
-    com0 = com_xy(geom, position, yaw)
+    com0 = com_xy(geom, feet, position, np.array([roll0, pitch0, yaw]))
     centre = 0.5 * (feet[stance_now, :2].mean(axis=0) + feet[stance_next, :2].mean(axis=0))
     # Quadratic cost 0.5 δᵀ P δ + qᵀ δ, from sums of weighted squared residuals J δ - e.
     rows, targets, weights = [], [], []
@@ -254,6 +263,6 @@ def _feasible(
     """Check the exact reach of every foot and the margin in both support polygons."""
     local = feet_in_base(feet, position, rpy)
     reach_ok = bool(geom.reach.contains(np.arange(geom.n_legs), local).all())
-    com = com_xy(geom, position, float(rpy[2]))
+    com = com_xy(geom, feet, position, rpy)
     worst = min(float(np.min(b - A @ com)) for A, b in planes)  # = the stability margin
     return reach_ok and worst >= margin - 1e-9, worst

@@ -60,7 +60,7 @@ class PlannerOptions:
     max_phases: int = 400
     stall_phases: int = 8
     max_expansions: int = 2000
-    max_backtracks: int = 10
+    max_backtracks: int = 16
     reserve: int = 2
     stride: float | None = None
     advance_fractions: tuple[float, ...] = (1.0, 0.6, 0.3)

@@ -11,7 +11,8 @@ the plan length and bounded per phase (predictable, which the ≤ 125 ms target 
 needs), and it is complete enough in practice at widths 4–8. It is not optimal and not
 complete, so it backtracks: when every child of a layer is rejected, or the layer makes no
 progress for ``stall_phases`` phases, it resumes from the best children cut from the deepest
-earlier layer (``reserve`` × ``beam_width`` are kept per layer), never revisiting a state. It
+earlier layer (``reserve`` × ``beam_width`` are kept per layer), jumping back 1, 2, 4, …
+layers after repeated dead ends without progress, and never revisiting a state. It
 stops — never loops — after ``max_backtracks`` backtracks, ``max_expansions`` expansions or
 when no layer has children left, and then reports how far it got and why.
 
@@ -252,7 +253,8 @@ class FootstepSearch:
                 furthest=SearchFailure("start not standable", node, SearchStats(), dist),
                 hint="move [start] to more level ground",
             )
-        margin = float(stability_margins(feet, ~self.gait.swing_mask(0), self._com(body[None])[0]))
+        com = self._com(body[None], feet[None])[0]
+        margin = float(stability_margins(feet, ~self.gait.swing_mask(0), com))
         if margin < self.opt.stability_margin:
             raise PlanningError(
                 f"the start stance is not statically stable for the first phase "
@@ -276,10 +278,10 @@ class FootstepSearch:
         flat = d.reshape(len(body), -1, 3) @ _rotations(body)  # row vectors: (Rᵀ d)ᵀ = dᵀ R
         return flat.reshape(d.shape)
 
-    def _com(self, body: NDArray[np.float64]) -> NDArray[np.float64]:
-        off = self.geom.com_offset
-        c, s = np.cos(body[:, 3]), np.sin(body[:, 3])
-        return body[:, :2] + np.stack([c * off[0] - s * off[1], s * off[0] + c * off[1]], -1)
+    def _com(self, body: NDArray[np.float64], feet: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Ground projection ``[B, 2]`` [m] of the CoM: poses ``[B, 6]``, feet ``[B, n, 3]``."""
+        local = self.geom.com_in_base(self._local(feet, body))
+        return body[:, :2] + (_rotations(body) @ local[..., None])[:, :2, 0]
 
     def _windows(
         self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64]
@@ -418,6 +420,10 @@ class FootstepSearch:
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
         step += (pts[None, ..., 1] - old[:, :, None, 1]) ** 2
         ok &= step <= self.stride**2
+        # The swing arc depends on the old and new footholds only: once per beam node.
+        lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
+        clear = self._swing_clears(lifts, np.broadcast_to(pts, (len(beam), *pts.shape)))
+        ok &= clear[parent]
         ok &= local[..., 1] * geom.side[S][None, :, None] >= 0.5 * opt.min_foot_distance
         nom = geom.nominal_feet[S]
         dev = (local[..., 0] - nom[None, :, None, 0]) ** 2
@@ -425,9 +431,6 @@ class FootstepSearch:
         score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score = np.where(ok, score, np.inf)
         top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
-        legs_l = np.arange(L)[None, :, None]
-        clear = self._swing_clears(old, pts[legs_l, top])
-        top_score = np.where(clear, top_score, np.inf)
         K = top.shape[2]
         no_foot = ~np.isfinite(top_score.min(axis=2)).all(axis=1) & stance_ok
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
@@ -460,10 +463,10 @@ class FootstepSearch:
         geo_any = np.bincount(bi, weights=geo_ok, minlength=B) > 0
         stats.last_layer[REASONS[2]] += int((stance_ok & ~no_foot & ~geo_any).sum())
         # Static stability now (stance feet of this phase) and next (with the new footholds).
-        com = self._com(body)
-        m_now = stability_margins(feet0[:, T], True, com)
-        m_next = stability_margins(feet[:, stance_next], True, com[bi])
-        margin = np.minimum(m_now[bi], m_next)
+        com = self._com(body[bi], feet)  # the CoM moves with the legs
+        m_now = stability_margins(feet0[bi][:, T], True, com)
+        m_next = stability_margins(feet[:, stance_next], True, com)
+        margin = np.minimum(m_now, m_next)
         stable = margin >= opt.stability_margin
         both_any = np.bincount(bi, weights=geo_ok & stable, minlength=B) > 0
         stats.last_layer[REASONS[3]] += int((geo_any & ~both_any).sum())
@@ -554,8 +557,8 @@ class FootstepSearch:
         local = self._local(np.broadcast_to(node.feet, (len(body), *node.feet.shape)), body)
         ok = self.geom.reach.contains(self.legs[None], local).all(axis=1)
         stats.last_layer[REASONS[0]] += int((~ok).sum())
-        com = self._com(body)
         feet = np.broadcast_to(node.feet, (len(body), *node.feet.shape))
+        com = self._com(body, feet)
         margin = np.minimum(
             stability_margins(feet, np.ones(self.geom.n_legs, bool), com),
             stability_margins(feet, ~self.gait.swing_mask(node.phase + 1), com),
@@ -619,7 +622,7 @@ class FootstepSearch:
         reserves: list[list[SearchNode]] = []  # per layer: children cut from the beam
         best_dist, stalled = node.dist, 0
         seen: set[tuple[Any, ...]] = set()
-        reason = ""
+        reason, streak = "", 0
         while True:
             if stats.nodes_expanded >= opt.max_expansions:
                 reason = f"gave up after max_expansions={opt.max_expansions} expansions"
@@ -645,6 +648,8 @@ class FootstepSearch:
                         tuple(best.path()), stats, self.stride, time.perf_counter() - t0
                     )
                 lead = min(beam, key=lambda c: c.dist)
+                if lead.dist < furthest.dist - 0.01:
+                    streak = 0
                 furthest = lead if lead.dist < furthest.dist else furthest
                 if progress is not None:
                     progress.set_postfix_str(f"{furthest.dist:.2f} m to go")
@@ -656,10 +661,15 @@ class FootstepSearch:
                         dead = f"no progress for {stalled} phases"
             if not dead:
                 continue
-            # Dead end: back up to the deepest layer that still has unexplored children.
+            # Dead end: back up to the deepest layer that still has unexplored children,
+            # further back (1, 2, 4, ... layers) after each dead end without new progress.
             reason = dead
             for key, count in stats.last_layer.items():
                 stats.dead_ends[key] += count
+            streak += 1
+            drop = min(len(reserves) - 1, 2 ** (streak - 1) - 1)
+            if drop > 0:
+                del reserves[len(reserves) - drop :]
             while reserves and not reserves[-1]:
                 reserves.pop()
             if not reserves or stats.backtracks >= opt.max_backtracks:

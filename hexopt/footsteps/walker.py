@@ -36,6 +36,9 @@ class LegGeometry:
             ``z = -body_height`` (the ground under a level body).
         body_height: Base height above the ground [m].
         com_offset: ``[3]`` centre of mass in the base frame in the standing posture.
+        com_jacobians: ``[n_legs, 3, 3]`` change of the base-frame centre of mass per change
+            of each foot's base-frame position (the legs carry most of the mass), by central
+            differences of the robot's CoM through its leg IK.
         reach: Reachable regions of the feet.
         neighbours: Pairs ``(front, back)`` of leg indices adjacent on one side.
         side: ``[n_legs]`` +1 for left legs (hip ``y > 0``), -1 for right legs.
@@ -50,11 +53,21 @@ class LegGeometry:
     nominal_feet: NDArray[np.float64]
     body_height: float
     com_offset: NDArray[np.float64]
+    com_jacobians: NDArray[np.float64]
     reach: ReachMap
     neighbours: tuple[tuple[int, int], ...]
     side: NDArray[np.float64]
     mu: float = 0.8
     foot_radius: float = 0.0
+
+    def com_in_base(self, feet_in_base: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Centre of mass ``[..., 3]`` [m] in the base frame for feet ``[..., n_legs, 3]``.
+
+        Linear in the feet about the standing posture: ``c0 + Σ_l J_l (p_l - p_l^nom)``; its
+        error is second order in the foot displacements (a few mm for a full stride).
+        """
+        shift = feet_in_base - self.nominal_feet
+        return self.com_offset + np.einsum("lij,...lj->...i", self.com_jacobians, shift)
 
     @property
     def n_legs(self) -> int:
@@ -116,6 +129,7 @@ class LegGeometry:
             nominal_feet=feet,
             body_height=height,
             com_offset=com,
+            com_jacobians=_com_jacobians(robot, q, feet),
             reach=reach,
             neighbours=_neighbours(legs, hips),
             side=np.where(hips[:, 1] > 0, 1.0, -1.0),
@@ -124,6 +138,27 @@ class LegGeometry:
         )
         _CACHE[key] = geometry
         return geometry
+
+
+def _com_jacobians(
+    robot: Any, q: NDArray[np.float64], feet: NDArray[np.float64], step: float = 0.01
+) -> NDArray[np.float64]:
+    """``[n_legs, 3, 3]`` d(base-frame CoM)/d(base-frame foot) by central differences."""
+    base = np.asarray(q[:3], dtype=float)
+    jac = np.zeros((len(feet), 3, 3))
+    for k, leg in enumerate(robot.leg_names):
+        idx = robot.leg_q_indices(leg)
+        for axis in range(3):
+            coms = []
+            for sign in (1.0, -1.0):
+                target = feet[k].copy()
+                target[axis] += sign * step
+                result = robot.leg_ik(leg, target)
+                qk = np.array(q, dtype=float)
+                qk[idx] = result.q
+                coms.append(np.asarray(robot.com(qk), dtype=float) - base)
+            jac[k, :, axis] = (coms[0] - coms[1]) / (2.0 * step)
+    return jac
 
 
 def _neighbours(legs: tuple[str, ...], hips: NDArray[np.float64]) -> tuple[tuple[int, int], ...]:
