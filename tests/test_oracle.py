@@ -6,7 +6,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from hexopt.errors import ConfigError, TerrainError
-from hexopt.learning.oracle import OracleConfig, evaluate_patches, oracle_cost, oracle_labels
+from hexopt.learning.oracle import (
+    OracleConfig,
+    evaluate_patches,
+    oracle_cost,
+    oracle_labels,
+    robot_oracle_config,
+)
 
 RES = 0.01
 _C = (np.arange(11) - 5) * RES
@@ -114,13 +120,27 @@ def test_oracle_is_deterministic_and_chunking_does_not_matter():
 
 def test_config_defaults_match_the_robot_description():
     """The default foot radius and μ are the Snake Monster's, read from the robot description."""
-    robot_module = pytest.importorskip("hexopt.robot")
-    if not hasattr(robot_module, "load_robot"):
-        pytest.skip("hexopt.robot.load_robot is not available yet")
-    robot = robot_module.load_robot("snake_monster")
-    config = OracleConfig.for_robot(robot)
+    config = robot_oracle_config("snake_monster")
     assert config.foot_radius == pytest.approx(OracleConfig().foot_radius)
     assert config.mu == pytest.approx(OracleConfig().mu)
+
+
+def test_another_robot_gets_its_own_foot_and_friction():
+    """solo12's smaller foot and lower μ come from its description and change the verdicts."""
+    solo = robot_oracle_config("solo12")
+    assert solo.foot_radius < OracleConfig().foot_radius and solo.mu < OracleConfig().mu
+    patches = np.stack([slope(a) for a in np.linspace(0, 30, 31)])
+    assert oracle_labels(patches, RES, solo).sum() < oracle_labels(patches, RES).sum()
+
+
+def test_point_feet_cannot_be_judged():
+    """A robot without a foot sphere is refused with a hint."""
+
+    class PointFeet:
+        name, foot_radius, mu = "pointy", 0.0, 0.8
+
+    with pytest.raises(ConfigError, match="point feet"):
+        robot_oracle_config(PointFeet())
 
 
 def test_bad_config_and_bad_patches_raise_clear_errors():

@@ -66,6 +66,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="'default' (shipped L1-LR), 'oracle', or a model file (.json / .joblib)",
     )
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--robot", default="snake_monster", help="robot whose foot the oracle uses [snake_monster]"
+    )
     parser.set_defaults(func=run)
 
 
@@ -77,7 +80,13 @@ def run(args: argparse.Namespace) -> int:
 
     heightmap = open_terrain_from_args(args)
     model = None if args.model == "default" else args.model
-    cm = compute_costmap(heightmap, model)  # every check happens before anything is written
+    oracle = None
+    if args.model == "oracle":
+        from hexopt.learning.oracle import robot_oracle_config
+
+        oracle = robot_oracle_config(args.robot)
+    # Every check happens before anything is written.
+    cm = compute_costmap(heightmap, model, oracle_config=oracle)
     folder = ensure_output_dir(args.out)
     npz = cm.save(folder / "costmap.npz")
     png = plot_costmap(cm, folder / "costmap.png")

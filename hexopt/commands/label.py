@@ -30,6 +30,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--oracle", action="store_true", help="label with the oracle, no window (scripted)"
     )
+    parser.add_argument(
+        "--robot", default="snake_monster", help="robot whose foot the oracle uses [snake_monster]"
+    )
     parser.set_defaults(func=run)
 
 
@@ -37,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     """Run a labelling session (interactive, or by the oracle)."""
     from hexopt.commands.costmap import open_terrain_from_args
     from hexopt.learning.labeller import Labeller
-    from hexopt.learning.oracle import evaluate_patches
+    from hexopt.learning.oracle import robot_oracle_config
 
     heightmap = open_terrain_from_args(args)
     labeller = Labeller(
@@ -47,12 +50,11 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         patch_size=args.patch_size,
         show_oracle=args.show_oracle,
+        oracle_config=robot_oracle_config(args.robot),
     )
     if args.oracle:
         while not labeller.done:
-            iy, ix = labeller.current  # type: ignore[misc]
-            patch = labeller._patches[labeller.position]
-            labeller.label(int(evaluate_patches(patch, heightmap.resolution).label[0]))
+            labeller.label(labeller.oracle_label())
     else:
         import matplotlib
         import matplotlib.pyplot as plt

@@ -21,6 +21,7 @@ from hexopt.errors import ConfigError, InputFileError
 from hexopt.io.atomic import write_npz_atomic
 from hexopt.learning.model import FootholdModel, L1LogisticModel, oracle_model
 from hexopt.learning.model_io import load_default_model, load_model
+from hexopt.learning.oracle import OracleConfig
 from hexopt.terrain.heightmap import HeightMap
 
 INVALID_COST = 1.0
@@ -112,12 +113,16 @@ class CostMap:
             raise InputFileError(source, f"not a hexopt cost map: {exc}") from exc
 
 
-def resolve_model(model: FootholdModel | str | Path | None, heightmap: HeightMap) -> FootholdModel:
+def resolve_model(
+    model: FootholdModel | str | Path | None,
+    heightmap: HeightMap,
+    oracle_config: OracleConfig | None = None,
+) -> FootholdModel:
     """``None`` → the shipped default, ``"oracle"`` → the oracle, a path → that file."""
     if model is None or (isinstance(model, str) and model == "default"):
         return load_default_model()
     if isinstance(model, str) and model == "oracle":
-        return oracle_model(heightmap.resolution)
+        return oracle_model(heightmap.resolution, oracle_config)
     if isinstance(model, str | Path):
         return load_model(model)
     if isinstance(model, FootholdModel):
@@ -161,6 +166,7 @@ def compute_costmap(
     model: FootholdModel | str | Path | None = None,
     *,
     progress: bool | None = None,
+    oracle_config: OracleConfig | None = None,
 ) -> CostMap:
     """Return the foothold cost of every cell of ``heightmap``.
 
@@ -169,6 +175,8 @@ def compute_costmap(
         model: ``None`` (the shipped default L1-LR), ``"oracle"`` (the oracle's cost), a
             :class:`FootholdModel`, or the path of a model file.
         progress: Show a progress bar (default: for maps of at least a million cells).
+        oracle_config: Oracle settings for ``model="oracle"`` (default: Snake Monster's foot;
+            :func:`~hexopt.learning.oracle.robot_oracle_config` reads another robot's).
 
     Returns:
         The cost map (invalid cells cost 1.0).
@@ -182,7 +190,7 @@ def compute_costmap(
     from hexopt.features import patch_valid_mask
     from hexopt.features.patches import check_map_fits
 
-    resolved = resolve_model(model, heightmap)
+    resolved = resolve_model(model, heightmap, oracle_config)
     resolved.check_terrain(heightmap)
     spec = resolved.spec.patch_spec()
     check_map_fits(heightmap, spec)

@@ -46,7 +46,7 @@ class Labeller:
         seed: Seed of the draw (the same seed resumes the same session).
         patch_size: Patch side [cells].
         show_oracle: Show the oracle's opinion in the title (as a hint to the expert).
-        foot_radius: Foot radius [m] drawn on the top view.
+        oracle_config: The oracle's settings (its foot radius is drawn on the top view).
 
     Raises:
         ModelMismatchError: ``out`` holds labels of another patch size or resolution.
@@ -63,7 +63,7 @@ class Labeller:
         seed: int = 0,
         patch_size: int = 11,
         show_oracle: bool = False,
-        foot_radius: float = OracleConfig().foot_radius,
+        oracle_config: OracleConfig | None = None,
     ) -> None:
         from hexopt.features import PatchSpec, extract_patches
 
@@ -73,7 +73,8 @@ class Labeller:
         self.out = Path(out)
         self.spec = PatchSpec(size=patch_size)
         self.show_oracle = show_oracle
-        self.foot_radius = foot_radius
+        self.oracle_config = oracle_config or OracleConfig()
+        self.foot_radius = self.oracle_config.foot_radius
         existing = read_labels(self.out)
         check_compatible(self.out, existing, patch_size, heightmap.resolution)
         done = {(r.iy, r.ix) for r in existing if r.terrain == heightmap.name}
@@ -109,6 +110,11 @@ class Labeller:
     def current(self) -> tuple[int, int] | None:
         """``(iy, ix)`` of the patch on screen, None when done."""
         return None if self.done else self.queue[self.position]
+
+    def oracle_label(self) -> int:
+        """The oracle's label (+1 / −1) of the current patch."""
+        patch = self._patches[self.position]
+        return int(evaluate_patches(patch, self.heightmap.resolution, self.oracle_config).label[0])
 
     def label(self, value: int) -> None:
         """Record ``value`` (+1 good, −1 bad, 0 skip) for the current patch and move on."""
@@ -227,7 +233,7 @@ class Labeller:
             f"of {self.heightmap.name.split('(')[0] or 'terrain'} — good (g), bad (b), skip (s)?"
         )
         if self.show_oracle:
-            verdict = evaluate_patches(patch, res)
+            verdict = evaluate_patches(patch, res, self.oracle_config)
             opinion = "good" if verdict.label[0] == GOOD else "bad"
             title += f"\noracle: {opinion} (cost {verdict.cost[0]:.2f})"
         self.figure.suptitle(title, fontsize=10)

@@ -128,6 +128,32 @@ class OracleConfig:
         return cls(**values)
 
 
+def robot_oracle_config(robot: Any = "snake_monster", **overrides: float) -> OracleConfig:
+    """Oracle settings with the foot radius and μ of a robot description.
+
+    Args:
+        robot: A robot name or file for :func:`hexopt.robot.load_robot`, or a loaded robot.
+        **overrides: Other :class:`OracleConfig` fields.
+
+    Raises:
+        ConfigError: the robot's feet have no radius (point feet: the oracle needs a sphere).
+        UnknownRobotError: no such robot.
+
+    """
+    if isinstance(robot, str):
+        from hexopt.robot import load_robot
+
+        robot = load_robot(robot)
+    if not float(robot.foot_radius) > 0:
+        raise ConfigError(
+            "foot_radius",
+            robot.foot_radius,
+            f"robot {getattr(robot, 'name', robot)!r} has point feet",
+            hint="give the robot a foot sphere, or pass foot_radius explicitly",
+        )
+    return OracleConfig.for_robot(robot, **overrides)
+
+
 @dataclass(frozen=True)
 class OracleResult:
     """The oracle's verdict on ``N`` patches; every array has shape ``[N]``.
