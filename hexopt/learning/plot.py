@@ -89,7 +89,10 @@ def plot_costmap(cm: CostMap, path: str | Path, title: str | None = None) -> Pat
 
 
 def plot_costmap_grid(
-    rows: Sequence[Sequence[CostMap]], path: str | Path, title: str = "foothold cost maps"
+    rows: Sequence[Sequence[CostMap]],
+    path: str | Path,
+    title: str = "foothold cost maps",
+    split_x: Sequence[float | None] | None = None,
 ) -> Path:
     """Draw, per row, a terrain and the cost maps of several models (Figure-9-like), atomically.
 
@@ -97,6 +100,7 @@ def plot_costmap_grid(
         rows: One sequence of cost maps per terrain (all maps of a row share the terrain).
         path: Output image.
         title: Figure title.
+        split_x: Per row, the x [m] of a train/test boundary to draw as a dashed line.
 
     Returns:
         The path written.
@@ -134,6 +138,10 @@ def plot_costmap_grid(
             ax.set_ylabel("")
         for ax in axes_row[len(maps) + 1 :]:
             ax.axis("off")
+        x_cut = split_x[list(rows).index(maps)] if split_x else None
+        if x_cut is not None:
+            for ax in axes_row[: len(maps) + 1]:
+                ax.axvline(x_cut, color="k", linestyle="--", linewidth=1.0)
     if image is not None:
         fig.colorbar(
             image, ax=axes[:, 1:].ravel().tolist(), label="cost (0 good, 1 bad)", shrink=0.6

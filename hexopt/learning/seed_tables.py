@@ -188,8 +188,12 @@ def run_seed_tables(
 
     files = ["table1.md", "table1.csv", "table2.md", "table2.csv", "tables.md"]
     if maps:
-        title = "Figure 9 (like the report's): foothold cost; models trained on the other half"
-        plot_costmap_grid(maps, folder / "figure9.png", title)
+        title = (
+            "Figure 9 (like the report's): foothold cost. Dashed line: train | test halves "
+            "(jacksboro trained on the left, topobathy on the right)"
+        )
+        cuts = [hm.origin[0] + (hm.nx // 2 - 0.5) * hm.resolution for hm in heightmaps]
+        plot_costmap_grid(maps, folder / "figure9.png", title, cuts)
         files.append("figure9.png")
     write_text_atomic(folder / "table1.md", md1)
     write_text_atomic(folder / "table1.csv", csv_table(rows1))
