@@ -233,3 +233,27 @@ def test_not_converged_is_reported_and_never_written_as_success(tmp_path):
     assert report["solver"]["converged"] is False and report["solver"]["iterations"] <= 3
     assert (out / "trajectory.rejected.npz").is_file()
     assert not (out / "trajectory.npz").exists()
+
+
+def test_map_too_rough_to_cross(tmp_path):
+    """A trench wider than any stride: exit 3 saying how far the search got and why, the
+    furthest state drawn, and no plan or trajectory written."""
+    import numpy as np
+
+    from hexopt.terrain import HeightMap, save_terrain
+
+    x = np.arange(-0.5, 1.6 + 1e-9, 0.01)
+    y = np.arange(-0.6, 0.6 + 1e-9, 0.01)
+    gx, _ = np.meshgrid(x, y)
+    heights = np.where(np.abs(gx - 0.8) < 0.25, -0.2, 0.0)
+    save_terrain(HeightMap(heights, 0.01, (x[0], y[0]), name="trench"), tmp_path / "trench.npz")
+    out = tmp_path / "out"
+    result = hexopt(
+        "plan", str(problems_dir() / "flat.toml"), "--terrain", str(tmp_path / "trench.npz"),
+        "--goal", "1.2", "0", "--out", str(out), "--quiet", cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 3, result.stderr
+    assert "Traceback" not in result.stderr
+    assert "no path to the goal" in result.stderr and "furthest state" in result.stderr
+    assert "search_failed.png" in result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["search_failed.png"]

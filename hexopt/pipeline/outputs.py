@@ -30,6 +30,7 @@ OUTPUT_FILES = (
     "body.png",
     "walk.gif",
     "view3d.html",
+    "search_failed.png",
 )
 
 

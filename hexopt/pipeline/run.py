@@ -24,6 +24,7 @@ import numpy as np
 from hexopt.errors import ConfigError, TerrainError
 from hexopt.io.atomic import write_json_atomic
 from hexopt.io.problem import GoalRegion, Problem
+from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
 from hexopt.pipeline.report import (
     StageTime,
@@ -270,7 +271,7 @@ def run_problem(
         costmap = compute_costmap(terrain, model=problem.costmap_model)
         note["note"] = f"model {problem.costmap_model}"
     with clock.stage("footsteps") as note:
-        plan = _plan_footsteps(problem, terrain, costmap, robot, progress)
+        plan = plan_problem_footsteps(problem, terrain, costmap, robot, progress, out_dir)
         note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
     with clock.stage("trajectory NLP", tick=True) as note:
         from hexopt.trajopt.optimize import optimize_plan
@@ -337,38 +338,3 @@ def run_problem(
         result,
         report,
     )
-
-
-def _plan_footsteps(
-    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool
-) -> Any:
-    """Run the footstep search with the problem's start, goal, gait and planner options."""
-    from tqdm import tqdm
-
-    from hexopt.footsteps.planner import plan_footsteps
-    from hexopt.footsteps.search import Goal
-    from hexopt.footsteps.walker import LegGeometry
-    from hexopt.gait import make_gait
-
-    options = problem.planner
-    body_height = problem.robot.body_height
-    if body_height is None:
-        body_height = options.body_height
-    geom = LegGeometry.from_robot(robot, body_height, resolution=options.reach_resolution)
-    gait = make_gait(problem.gait, tuple(robot.leg_names), robot.hip_positions)
-    goal = Goal(problem.goal.x, problem.goal.y, problem.goal.tolerance, problem.goal.yaw)
-    start = (problem.start.x, problem.start.y, problem.start.yaw)
-    with tqdm(desc="footsteps", unit="phase", disable=not progress, leave=False) as bar:
-        return plan_footsteps(
-            terrain,
-            costmap.cost,
-            getattr(costmap, "valid", None),
-            geom,
-            gait,
-            start,
-            goal,
-            options,
-            robot=problem.robot.spec,
-            terrain_file="terrain.npz",
-            progress=bar,
-        )
