@@ -115,3 +115,16 @@ def test_train_command_rejects_a_wrong_suffix_and_no_data(tmp_path, capsys):
     err = capsys.readouterr().err
     assert ".joblib" in err and "no training data" in err
     assert not list(tmp_path.iterdir())
+
+
+def test_label_files_of_two_patch_sizes_cannot_be_mixed_for_training(tmp_path, capsys):
+    """Training on a 9 × 9 and an 11 × 11 label file is one clear error, and no model file."""
+    from hexopt.cli import main
+
+    for size in (9, 11):
+        args = ["label", "jacksboro", "--n", "5", "--patch-size", str(size), "--oracle"]
+        assert main([*args, "--out", str(tmp_path / f"l{size}.csv")]) == 0
+    out = tmp_path / "m.json"
+    files = [str(tmp_path / "l9.csv"), str(tmp_path / "l11.csv")]
+    assert main(["experiments", "train", "--labels", *files, "--out", str(out)]) != 0
+    assert "cannot be mixed" in capsys.readouterr().err and not out.exists()

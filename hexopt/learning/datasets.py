@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexopt.errors import ConfigError, HexoptError
+from hexopt.errors import ConfigError, HexoptError, ModelMismatchError
 from hexopt.learning.oracle import OracleConfig, evaluate_patches
 from hexopt.terrain.heightmap import HeightMap
 
@@ -65,7 +65,16 @@ class PatchSet:
 
     def __add__(self, other: PatchSet) -> PatchSet:
         if not np.isclose(self.resolution, other.resolution):
-            raise ConfigError("resolution", (self.resolution, other.resolution), "must match")
+            raise ModelMismatchError(
+                f"patch sets at {self.resolution} and {other.resolution} m/cell cannot be mixed",
+                hint="use label files and terrains of one resolution",
+            )
+        if self.patches.shape[1:] != other.patches.shape[1:]:
+            raise ModelMismatchError(
+                f"patch sets of {self.patches.shape[1:]} and {other.patches.shape[1:]} patches "
+                "cannot be mixed",
+                hint="use label files of one patch size",
+            )
         return PatchSet(
             np.concatenate([self.patches, other.patches]),
             np.concatenate([self.labels, other.labels]),
