@@ -31,26 +31,13 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from hexopt.footsteps.frames import rotation_zyx
 from hexopt.footsteps.support import support_halfplanes
 from hexopt.footsteps.walker import LegGeometry
 
 #: Trust region of the linearisation: |dx|, |dy|, |dz| [m] and |roll|, |pitch| [rad].
 DELTA_MAX = np.array([0.03, 0.03, 0.03, 0.3, 0.3])
 W_WORKSPACE, W_COM, W_LEVEL, W_HEIGHT, W_REG = 1.0, 4.0, 2.0, 4.0, 1e-4
-
-
-def rotation_zyx(roll: float, pitch: float, yaw: float) -> NDArray[np.float64]:
-    """Rotation matrix ``Rz(yaw) Ry(pitch) Rx(roll)`` (base → world)."""
-    cr, sr, cp, sp_, cy, sy = (
-        np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
-    )  # fmt: skip
-    return np.array(
-        [
-            [cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
-            [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
-            [-sp_, cp * sr, cp * cr],
-        ]
-    )
 
 
 def feet_in_base(
