@@ -124,23 +124,16 @@ def test_bad_settings_are_config_errors(tmp_path):
 
 
 def test_experiments_command_runs_the_tables(tmp_path, capsys):
-    """`hexopt experiments seed-tables` prints the tables and writes the files."""
-    code = main(
-        [
-            "experiments",
-            "seed-tables",
-            "--out",
-            str(tmp_path),
-            "--n-trees",
-            "3",
-            "--test-large",
-            "60",
-        ]
-    )
-    assert code == 0
+    """`hexopt experiments seed-tables` prints the tables, the spread over seeds, and writes."""
+    args = ["experiments", "seed-tables", "--out", str(tmp_path), "--n-trees", "3"]
+    assert main([*args, "--test-large", "60", "--no-figure", "--repeat-seeds", "2"]) == 0
     out = capsys.readouterr().out
-    assert "Table 1" in out and "Table 2" in out
-    assert (tmp_path / "figure9.png").exists()
+    assert "Table 1" in out and "Table 2" in out and "Over seeds 0–1" in out
+    assert (tmp_path / "table1.csv").exists() and not (tmp_path / "figure9.png").exists()
+    with open(tmp_path / "seeds.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 6 + 12 and all(r["seeds"] == "2" for r in rows)
+    assert all(float(r["min_acc"]) <= float(r["mean_acc"]) <= float(r["max_acc"]) for r in rows)
 
 
 @pytest.mark.slow

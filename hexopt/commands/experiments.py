@@ -31,6 +31,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     tables.add_argument("--jobs", type=int, default=1, help="scikit-learn jobs [1]")
     tables.add_argument("--no-figure", action="store_true", help="skip Figure 9")
+    tables.add_argument(
+        "--repeat-seeds",
+        type=int,
+        default=1,
+        metavar="N",
+        help="also rerun the tables for N seeds and report the spread [1: no]",
+    )
     tables.set_defaults(func=run_tables)
 
     default = sub.add_parser("default-model", help="retrain the shipped default L1-LR model")
@@ -71,7 +78,7 @@ def run_tables(args: argparse.Namespace) -> int:
         n_jobs=args.jobs,
         figure=not args.no_figure,
     )
-    record = run_seed_tables(config, args.out)
+    record = run_seed_tables(config, args.out, repeat_seeds=args.repeat_seeds)
     print(record["markdown"])
     print(f"wrote {', '.join(record['files'])} and seed_tables.json to {args.out}")
     return 0

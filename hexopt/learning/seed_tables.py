@@ -12,6 +12,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hexopt.io.atomic import ensure_output_dir, write_json_atomic, write_text_atomic
 from hexopt.learning.experiments import (
     ExperimentConfig,
@@ -144,14 +146,74 @@ def observations(rows1: list[dict], rows2: list[dict], base: dict[str, Any]) -> 
     return "\n".join(lines) + "\n"
 
 
+def _row_label(row: dict[str, Any]) -> str:
+    if "features" in row:
+        return f"L1-LR {row['features']} features + {row['incoming']} incoming"
+    return (
+        f"forest {row['task']} node {row['node_size']}, {row['templates']} templates + "
+        f"{row['incoming']} incoming"
+    )
+
+
+def seed_variation(
+    config: ExperimentConfig, seeds: list[int], progress: bool = False
+) -> list[dict[str, Any]]:
+    """Rerun both tables for each seed (new split and draws); large-test accuracy per row.
+
+    Returns:
+        One row per table row: its label, the mean, standard deviation, minimum and maximum of
+        the large-test-set accuracy over ``seeds``, and the seeds.
+
+    """
+    from dataclasses import replace
+
+    by_label: dict[str, list[float]] = {}
+    for seed in seeds:
+        run = replace(config, seed=seed, figure=False)
+        split = make_split(run)
+        rows = table1(split, run)[0] + table2(split, run, progress)[0]
+        for row in rows:
+            by_label.setdefault(_row_label(row), []).append(row["test_large_acc"])
+    return [
+        {
+            "method": label,
+            "mean_acc": float(np.mean(accs)),
+            "sd_acc": float(np.std(accs, ddof=1)) if len(accs) > 1 else 0.0,
+            "min_acc": float(np.min(accs)),
+            "max_acc": float(np.max(accs)),
+            "seeds": len(accs),
+        }
+        for label, accs in by_label.items()
+    ]
+
+
+def seeds_markdown(rows: list[dict[str, Any]]) -> str:
+    """Format :func:`seed_variation` rows as a Markdown table."""
+    lines = [
+        "| method | mean test acc. (large) | sd | min | max | seeds |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    lines += [
+        f"| {r['method']} | {100 * r['mean_acc']:.1f} % | {100 * r['sd_acc']:.1f} | "
+        f"{100 * r['min_acc']:.1f} % | {100 * r['max_acc']:.1f} % | {r['seeds']} |"
+        for r in rows
+    ]
+    return "\n".join(lines) + "\n"
+
+
 def run_seed_tables(
-    config: ExperimentConfig, out_dir: str | Path, progress: bool = True
+    config: ExperimentConfig,
+    out_dir: str | Path,
+    progress: bool = True,
+    repeat_seeds: int = 1,
 ) -> dict[str, Any]:
     """Compute Tables 1 and 2 and Figure 9, then write them to ``out_dir``.
 
     Writes ``table1.md``, ``table1.csv``, ``table2.md``, ``table2.csv``, ``figure9.png``,
     ``tables.md`` (both tables with the protocol notes) and ``seed_tables.json`` (Figure 9 only
-    with ``config.figure``).
+    with ``config.figure``). With ``repeat_seeds > 1`` the tables are rerun for the seeds
+    ``seed … seed + repeat_seeds − 1`` (new split, draws and forests each time) and
+    ``seeds.md`` / ``seeds.csv`` give the spread of the large-test accuracy of every row.
 
     Returns:
         The JSON record (settings, baselines, rows, file names, time).
@@ -178,6 +240,8 @@ def run_seed_tables(
         figure_models.append(forests[key])
     heightmaps = split.heightmaps.values() if figure_models else []
     maps = [[compute_costmap(hm, m) for m in figure_models] for hm in heightmaps]
+    seeds = list(range(config.seed, config.seed + max(1, repeat_seeds)))
+    variation = seed_variation(config, seeds, progress) if len(seeds) > 1 else []
     seconds = time.perf_counter() - start
 
     folder = ensure_output_dir(out_dir)
@@ -204,12 +268,22 @@ def run_seed_tables(
         f"{config.h:g}, λ = {config.lam:g})\n\n{md1}\n## Table 2: random forest\n\n{md2}{notes}"
         f"{observations(rows1, rows2, base)}"
     )
+    if variation:
+        md_seeds = seeds_markdown(variation)
+        write_text_atomic(folder / "seeds.md", md_seeds)
+        write_text_atomic(folder / "seeds.csv", csv_table(variation))
+        files += ["seeds.md", "seeds.csv"]
+        tables += (
+            f"\n## Over seeds {seeds[0]}–{seeds[-1]} (new split, draws and forests each)\n\n"
+            f"{md_seeds}"
+        )
     write_text_atomic(folder / "tables.md", tables)
     record = {
         "config": config_dict(config),
         "baselines": base,
         "table1": rows1,
         "table2": rows2,
+        "seed_variation": variation,
         "seconds": seconds,
         "files": sorted(files),
     }
