@@ -14,6 +14,7 @@ from hexopt.footsteps.planner import plan_footsteps
 from hexopt.footsteps.search import Goal, SearchFailure
 from hexopt.footsteps.walker import LegGeometry
 from hexopt.gait import GaitOptions, make_gait
+from hexopt.paths import problems_dir
 from hexopt.robot import load_robot
 from hexopt.terrain import make_terrain
 
@@ -232,3 +233,45 @@ def test_swing_arcs_clear_a_wall(robot, geom):
     low = make_gait(GaitOptions(step_height=0.04), robot.leg_names, robot.hip_positions)
     with pytest.raises(PlanningError, match="no reachable foothold|left behind"):
         plan_footsteps(hm, cost, None, geom, low, (0, 0, 0), goal, PlannerOptions(stride=0.22))
+
+
+def plan_problem(path, robot, cost_of):
+    from hexopt.io.problem import load_problem
+
+    problem = load_problem(path)
+    hm = problem.build_terrain()
+    geom = LegGeometry.from_robot(robot, problem.robot.body_height)
+    gait = make_gait(problem.gait, robot.leg_names, robot.hip_positions)
+    cost, valid = cost_of(hm)
+    start = (problem.start.x, problem.start.y, problem.start.yaw)
+    plan = plan_footsteps(hm, cost, valid, geom, gait, start, problem.goal, problem.planner)
+    return problem, hm, plan
+
+
+SHIPPED = sorted(problems_dir().glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
+def test_shipped_problems_are_plannable(robot, path):
+    """Every shipped problem file plans (geometric foothold cost) and passes the checks."""
+    problem, hm, plan = plan_problem(
+        path, robot, lambda hm: (geometric_cost(hm, floor=-0.05), None)
+    )
+    check_plan(plan, robot, LegGeometry.from_robot(robot), hm, problem.goal)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
+def test_shipped_problems_plan_with_the_learned_cost_map(robot, path):
+    """Every shipped problem plans with the cost map its file asks for, checks included."""
+    from hexopt.io.problem import load_problem
+    from hexopt.learning import compute_costmap
+
+    model = load_problem(path).costmap_model
+
+    def learned(hm):
+        costmap = compute_costmap(hm, model=model)
+        return costmap.cost, costmap.valid
+
+    problem, hm, plan = plan_problem(path, robot, learned)
+    check_plan(plan, robot, LegGeometry.from_robot(robot), hm, problem.goal)
