@@ -88,16 +88,28 @@ class Expansion:
 
     # --- geometry helpers ----------------------------------------------------------------------
 
-    def _local(self, feet: NDArray[np.float64], body: NDArray[np.float64]) -> NDArray[np.float64]:
+    def _local(
+        self,
+        feet: NDArray[np.float64],
+        body: NDArray[np.float64],
+        rotations: NDArray[np.float64] | None = None,
+    ) -> NDArray[np.float64]:
         """Points ``[B, ..., 3]`` [m] in the base frames of body poses ``[B, 6]``."""
         d = feet - body.reshape(len(body), *([1] * (feet.ndim - 2)), 6)[..., :3]
-        flat = d.reshape(len(body), -1, 3) @ pose_rotations(body)  # row vectors: (Rᵀ d)ᵀ = dᵀ R
+        R = pose_rotations(body) if rotations is None else rotations
+        flat = d.reshape(len(body), -1, 3) @ R  # row vectors: (Rᵀ d)ᵀ = dᵀ R
         return flat.reshape(d.shape)
 
-    def _com(self, body: NDArray[np.float64], feet: NDArray[np.float64]) -> NDArray[np.float64]:
+    def _com(
+        self,
+        body: NDArray[np.float64],
+        feet: NDArray[np.float64],
+        rotations: NDArray[np.float64] | None = None,
+    ) -> NDArray[np.float64]:
         """Ground projection ``[B, 2]`` [m] of the CoM: poses ``[B, 6]``, feet ``[B, n, 3]``."""
-        local = self.geom.com_in_base(self._local(feet, body))
-        return body[:, :2] + (pose_rotations(body) @ local[..., None])[:, :2, 0]
+        R = pose_rotations(body) if rotations is None else rotations
+        local = self.geom.com_in_base(self._local(feet, body, R))
+        return body[:, :2] + (R @ local[..., None])[:, :2, 0]
 
     def _windows(
         self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64]
@@ -220,7 +232,8 @@ class Expansion:
             "bij,lj->bli", planar_rotations(body[:, 3]), geom.nominal_feet[S, :2]
         )
         # Stance feet must stay reachable.
-        stance_ok = geom.reach.contains(T[None, :], self._local(feet0[:, T], body)).all(axis=1)
+        R = pose_rotations(body)
+        stance_ok = geom.reach.contains(T[None, :], self._local(feet0[:, T], body, R)).all(axis=1)
         stats.last_layer[REASONS[0]] += int((~stance_ok).sum())
         # Candidate footholds of each swing leg at each pose.
         old = feet0[:, S]  # [B, L, 3]
@@ -230,7 +243,7 @@ class Expansion:
             return []
         pts = self.cands.points[idx]  # [L, C, 3]
         pcost = np.where(idx >= 0, self.cands.cost[idx], np.inf)  # [L, C]
-        local = self._local(np.broadcast_to(pts, (B, *pts.shape)), body)  # [B, L, C, 3]
+        local = self._local(np.broadcast_to(pts, (B, *pts.shape)), body, R)  # [B, L, C, 3]
         ok = geom.reach.contains(S[None, :, None], local) & (idx >= 0)[None]
         ok &= np.abs(pts[None, ..., 2] - old[:, :, None, 2]) <= opt.max_step_height
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
@@ -273,13 +286,13 @@ class Expansion:
         ).min(axis=1)
         geo_ok = spacing >= opt.min_foot_distance
         if len(self.front):
-            flocal = self._local(feet, body[bi])
+            flocal = self._local(feet, body[bi], R[bi])
             gap = flocal[:, self.front, 0] - flocal[:, self.back, 0]
             geo_ok &= (gap >= 0.5 * opt.min_foot_distance).all(axis=1)
         geo_any = np.bincount(bi, weights=geo_ok, minlength=B) > 0
         stats.last_layer[REASONS[2]] += int((stance_ok & ~no_foot & ~geo_any).sum())
         # Static stability now (stance feet of this phase) and next (with the new footholds).
-        com = self._com(body[bi], feet)  # the CoM moves with the legs
+        com = self._com(body[bi], feet, R[bi])  # the CoM moves with the legs
         m_now = stability_margins(feet0[bi][:, T], True, com)
         m_next = stability_margins(feet[:, stance_next], True, com)
         margin = np.minimum(m_now, m_next)

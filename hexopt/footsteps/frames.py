@@ -26,14 +26,19 @@ def pose_rotations(body: NDArray[np.float64]) -> NDArray[np.float64]:
     cy, sy = np.cos(body[:, 3]), np.sin(body[:, 3])
     cr, sr = np.cos(body[:, 4]), np.sin(body[:, 4])
     cp, sp = np.cos(body[:, 5]), np.sin(body[:, 5])
-    return np.stack(
-        [
-            np.stack([cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], -1),
-            np.stack([sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], -1),
-            np.stack([-sp, cp * sr, cp * cr], -1),
-        ],
-        -2,
+    out = np.empty((len(body), 3, 3))
+    out[:, 0, 0], out[:, 0, 1], out[:, 0, 2] = (
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
     )
+    out[:, 1, 0], out[:, 1, 1], out[:, 1, 2] = (
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+    )
+    out[:, 2, 0], out[:, 2, 1], out[:, 2, 2] = -sp, cp * sr, cp * cr
+    return out
 
 
 def planar_rotations(yaw: NDArray[np.float64]) -> NDArray[np.float64]:
