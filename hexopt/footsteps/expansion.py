@@ -186,8 +186,8 @@ class Expansion:
             heading = goal.yaw
         dyaw = float(np.clip(wrap_angle(heading - yaw), -self.opt.max_turn, self.opt.max_turn))
         yaws = [yaw] if abs(dyaw) < 1e-3 else [yaw, yaw + dyaw]
-        A, Lt, Y = np.meshgrid(advances, laterals, yaws, indexing="ij")
-        A, Lt, Y = A.ravel(), Lt.ravel(), Y.ravel()
+        grid = np.meshgrid(advances, laterals, yaws, indexing="ij")
+        A, Lt, Y = (g.ravel() for g in grid)
         moves = (A > 0) | (Lt != 0) | (Y != yaw)
         A, Lt, Y = A[moves], Lt[moves], Y[moves]
         zero = np.zeros(len(A))
@@ -270,7 +270,7 @@ class Expansion:
             part = np.argpartition(csum, COMBOS_PER_POSE - 1, axis=1)[:, :COMBOS_PER_POSE]
             chosen = np.take_along_axis(chosen, part[..., None], axis=1)
             csum = np.take_along_axis(csum, part, axis=1)
-        bi, mi = np.nonzero(np.isfinite(csum) & stance_ok[:, None])
+        bi, mi = np.nonzero(np.isfinite(csum) & np.asarray(stance_ok)[:, None])
         if len(bi) == 0:
             return []
         feet = feet0[bi].copy()

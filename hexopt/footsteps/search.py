@@ -233,7 +233,7 @@ class FootstepSearch(Expansion):
             if len(children) >= wanted:
                 break
         seen.update(children)
-        for key, count in stats.last_layer.items():
-            stats.rejections[key] += count
+        for reason, count in stats.last_layer.items():
+            stats.rejections[reason] += count
         stats.layers += 1
         return sorted(children.values(), key=lambda c: c.f)
