@@ -275,3 +275,14 @@ def test_shipped_problems_plan_with_the_learned_cost_map(robot, path):
 
     problem, hm, plan = plan_problem(path, robot, learned)
     check_plan(plan, robot, LegGeometry.from_robot(robot), hm, problem.goal)
+
+
+def test_body_turns_towards_the_walking_direction(robot, geom):
+    """Starting 0.6 rad off the heading to the goal, the body ends facing closer to it."""
+    hm = make_terrain("flat", length=2.5, width=2.0)
+    gait = make_gait(GaitOptions(), robot.leg_names, robot.hip_positions)
+    goal = Goal(1.2, 0.0, 0.1)
+    opts = PlannerOptions()
+    plan = plan_footsteps(hm, np.zeros(hm.shape), None, geom, gait, (0, 0, 0.6), goal, opts)
+    check_plan(plan, robot, geom, hm, goal)
+    assert plan.phases[-1].body.rpy[2] <= 0.6 - 0.1

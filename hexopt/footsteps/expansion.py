@@ -16,7 +16,8 @@ instant without tipping.
 **Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
 ``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
 · max(0, 2m − margin)/m + ``w_turn`` · |Δyaw| + ``w_lateral`` · |sideways offset| / largest
-advance; the ranking adds ``w_phase`` × the phases still needed at full stride.
+advance + ``w_heading`` · |yaw − heading to the goal|; the ranking adds ``w_phase`` × the
+phases still needed at full stride.
 """
 
 from __future__ import annotations
@@ -153,6 +154,21 @@ class Expansion:
         body[:, 2] = a * body[:, 0] + b * body[:, 1] + c + self.geom.body_height + 0.5 * low
         body[:, 4] = np.clip(np.arctan(slope_y), -MAX_TILT, MAX_TILT)
         body[:, 5] = np.clip(-np.arctan(slope_x), -MAX_TILT, MAX_TILT)
+
+    def _misalignment(
+        self, body: NDArray[np.float64], dist: NDArray[np.float64], goal: Goal
+    ) -> NDArray[np.float64]:
+        """How far ``[B]`` [rad] the poses face away from the goal (or its yaw once close).
+
+        Far from the goal the body should face the way it walks; the term fades out over the
+        last stride, where the goal's own yaw (if any) takes over.
+        """
+        heading = np.arctan2(goal.y - body[:, 1], goal.x - body[:, 0])
+        fade = np.clip(dist / self.stride, 0.0, 1.0)
+        cost = np.abs(wrap_angle(body[:, 3] - heading)) * fade
+        if goal.yaw is not None:
+            cost = cost + np.abs(wrap_angle(body[:, 3] - goal.yaw)) * (1.0 - fade)
+        return cost
 
     def _heuristic(self, dist: float | NDArray[np.float64], goal: Goal) -> Any:
         return self.opt.w_phase * np.maximum(0.0, dist - goal.tolerance) / self.dmax
@@ -314,6 +330,7 @@ class Expansion:
             + opt.w_turn
             * np.abs(wrap_angle(body[kb, 3] - np.array([n.body[3] for n in beam])[parent[kb]]))
             + opt.w_lateral * lateral[kb]
+            + opt.w_heading * self._misalignment(body[kb], dist, goal)
         )
         f = g + self._heuristic(dist, goal)
         stats.children_generated += len(keep)
@@ -373,6 +390,7 @@ class Expansion:
         dist = np.hypot(goal.x - body[keep, 0], goal.y - body[keep, 1])
         g = node.g + self.opt.w_phase + self.opt.w_lateral * lateral[keep]
         g = g + self.opt.w_turn * np.abs(wrap_angle(body[keep, 3] - node.body[3]))
+        g = g + self.opt.w_heading * self._misalignment(body[keep], dist, goal)
         f = g + self._heuristic(dist, goal)
         order = np.argsort(f, kind="stable")[: self.opt.beam_width]
         stats.children_generated += len(keep)

@@ -51,6 +51,8 @@ class PlannerOptions:
         w_phase: Cost of one phase (effort: fewer, longer steps are cheaper).
         w_turn: Weight of a yaw change [1/rad].
         w_lateral: Weight of a sideways body step, per largest advance.
+        w_heading: Weight of facing away from the goal [1/rad] (the body turns to walk
+            forwards; near the goal, of differing from the goal's yaw if it has one).
         refine_body: Refine every body pose with the OSQP body QP after the search.
         reach_resolution: Cell size of the reachable-region grids [m].
 
@@ -82,6 +84,7 @@ class PlannerOptions:
     w_phase: float = 1.0
     w_turn: float = 1.0
     w_lateral: float = 0.5
+    w_heading: float = 2.0
     refine_body: bool = True
     reach_resolution: float = 0.01
 
@@ -94,7 +97,7 @@ class PlannerOptions:
         positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
         nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
         nonneg += ["swing_clearance", "map_margin"]
-        nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral"]
+        nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral", "w_heading"]
         for name in positive + nonneg + ["stride", "body_height"]:
             value = getattr(self, name)
             if value is None and name in ("stride", "body_height"):
