@@ -91,7 +91,7 @@ def knot_parameters(
 
 
 def _polygon(schedule: KnotSchedule, k: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    stance = schedule.contact[k]
+    stance = schedule.loaded[k]
     if stance.sum() < 3:
         return np.zeros((0, 2)), np.zeros(0)
     rows, offsets = support_halfplanes(schedule.footholds[k], stance)
@@ -147,12 +147,21 @@ def knot_row_bounds(
                         add(
                             "stance_velocity", 3 * i + c, 0.0, 0.0, f"{leg} {'xyz'[c]}", 1e-6, "m/s"
                         )
-                add("min_normal_force", i, options.min_normal_force / weight, INF, leg, 1e-6, "m·g")
-                if layout.pyramid:
-                    for c, side in enumerate(("-t1", "+t1", "-t2", "+t2")):
-                        add("friction_cone", 4 * i + c, 0.0, INF, f"{leg} {side}", 1e-6, "m·g")
-                else:
-                    add("friction_cone", i, 0.0, INF, leg, 1e-8, "(m·g)²")
+                if schedule.loaded[k, i]:
+                    add(
+                        "min_normal_force",
+                        i,
+                        options.min_normal_force / weight,
+                        INF,
+                        leg,
+                        1e-6,
+                        "m·g",
+                    )
+                    if layout.pyramid:
+                        for c, side in enumerate(("-t1", "+t1", "-t2", "+t2")):
+                            add("friction_cone", 4 * i + c, 0.0, INF, f"{leg} {side}", 1e-6, "m·g")
+                    else:
+                        add("friction_cone", i, 0.0, INF, leg, 1e-8, "(m·g)²")
             else:
                 tau = float(schedule.swing_fraction[k, i])
                 lo = float(need * clearance_fraction(tau, options.clearance_ramp))
@@ -239,7 +248,7 @@ def variable_bounds(
             v_lo, v_hi = np.zeros(nv), np.zeros(nv)
         if options.rest_at_ends and k == n - 1:
             a_lo, a_hi = np.zeros(nv), np.zeros(nv)
-        stance = np.repeat(schedule.contact[k], 3)
+        stance = np.repeat(schedule.loaded[k], 3)
         f_lo, f_hi = np.where(stance, -INF, 0.0), np.where(stance, INF, 0.0)
         lo = np.r_[d_lo, v_lo, a_lo, f_lo]
         hi = np.r_[d_hi, v_hi, a_hi, f_hi]

@@ -3,8 +3,8 @@ r"""Contact forces of the dense resample that realise the dynamics between knots
 The NLP enforces the base rows of the inverse dynamics at the knots only. Between knots the
 motion follows the integration rule exactly, so the base wrench ``RNEA_b(q, v, a)`` it needs is
 known; here each dense sample gets the forces closest to the linear interpolation of the knot
-forces that realise it inside the friction pyramid (the NLP's model) with the minimum normal
-force, by a small OSQP QP:
+forces that realise it inside a 16-sided pyramid inscribed in the friction cone, with a minimum
+normal force (the verifier's exact cone contains that pyramid), by a small OSQP QP:
 
 .. math:: \min_f \lVert f - f_{lin} \rVert^2 \ \text{s.t.}\ J_b^\top f = \mathrm{RNEA}_b,\
     f \in \mathcal{K}, \ f_n \ge f_{min}
@@ -21,11 +21,15 @@ from numpy.typing import NDArray
 
 from hexopt.trajopt.blocks import tangent_basis
 
+N_SIDES = 16  # faces of the pyramid inscribed in the friction cone
+
 
 def _cone_rows(normal: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
+    """Rows ``C`` with ``C f >= [f_min, 0, ...]``: normal force, then the inscribed pyramid."""
     t1, t2 = tangent_basis(normal)
-    m = mu / np.sqrt(2.0)
-    return np.vstack([normal, m * normal - t1, m * normal + t1, m * normal - t2, m * normal + t2])
+    angles = 2.0 * np.pi * np.arange(N_SIDES) / N_SIDES
+    dirs = np.cos(angles)[:, None] * t1 + np.sin(angles)[:, None] * t2
+    return np.vstack([normal, mu * np.cos(np.pi / N_SIDES) * normal - dirs])
 
 
 def distribute_forces(
@@ -52,8 +56,8 @@ def distribute_forces(
     eq = np.hstack([base_jacobians[i].T for i in range(ns)])
     cone = sp.block_diag([_cone_rows(normals[i], mu) for i in range(ns)])
     a_all = sp.vstack([sp.csc_matrix(eq), cone]).tocsc()
-    lower = np.r_[base_rnea, np.tile([min_normal, 0.0, 0.0, 0.0, 0.0], ns)]
-    upper = np.r_[base_rnea, np.full(5 * ns, np.inf)]
+    lower = np.r_[base_rnea, np.tile(np.r_[min_normal, np.zeros(N_SIDES)], ns)]
+    upper = np.r_[base_rnea, np.full((N_SIDES + 1) * ns, np.inf)]
     solver = osqp.OSQP()
     solver.setup(
         sp.identity(3 * ns, format="csc"), -target.ravel(), a_all, lower, upper,

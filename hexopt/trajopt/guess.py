@@ -97,7 +97,7 @@ def initial_guess(robot: Any, schedule: KnotSchedule) -> InitialGuess:
     forces = np.zeros((n, len(robot.leg_names), 3))
     weight = robot.mass * GRAVITY
     for k in range(n):
-        stance = np.flatnonzero(schedule.contact[k])
+        stance = np.flatnonzero(schedule.loaded[k])
         feet = schedule.footholds[k, stance]
         forces[k, stance] = static_forces(feet, robot.com(q[k]), weight)
     return InitialGuess(q, v, a, forces, tuple(unreachable))

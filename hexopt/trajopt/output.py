@@ -114,7 +114,7 @@ def dense_grid(
             rows["a"].append(knots.a[k])
             if j == 0:
                 rows["forces"].append(knots.forces[k])
-                rows["contact"].append(knots.contact[k])
+                rows["contact"].append(both)
             else:
                 f = (1 - frac) * knots.forces[k] + frac * knots.forces[k + 1]
                 rows["forces"].append(np.where(both[:, None], f, 0.0))
@@ -155,9 +155,9 @@ def make_trajectory(
         com=decoded["com"],
         footholds=schedule.footholds,
     )
-    dense, failed = dense_grid(
-        robot, knots, dense_per_interval, terrain, mu, options.min_normal_force
-    )
+    # between knots only unilateral contact is asked (f_n >= 0): the NLP's minimum normal force
+    # is a margin at its knots; the dense forces need only be physically realisable
+    dense, failed = dense_grid(robot, knots, dense_per_interval, terrain, mu, 0.0)
     return Trajectory(
         knots=knots,
         dense=dense,

@@ -53,6 +53,18 @@ class KnotSchedule:
         return len(self.t)
 
     @property
+    def loaded(self) -> NDArray[np.bool_]:
+        """``[N, nf]`` feet that may carry force at each knot: down at this knot and the next.
+
+        A foot about to lift off is still on its foothold at the boundary knot but carries no
+        force there: the acceleration held over the next interval is then the one its contact
+        set (without that foot) can produce, so the motion between knots stays realisable.
+        """
+        out = self.contact.copy()
+        out[:-1] &= self.contact[1:]
+        return out
+
+    @property
     def dt(self) -> NDArray[np.float64]:
         """``[N - 1]`` interval lengths [s]."""
         return np.diff(self.t)

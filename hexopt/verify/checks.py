@@ -77,7 +77,7 @@ def contact_forces(
             sense=">=",
             unit="N",
             where=_where(t, kn, foot_names[in_]),
-            description="min over stance feet of the normal force",
+            description="min normal force over loaded stance feet (down at this knot and the next)",
         ),
         Check.bound(
             "swing_force_zero",
@@ -85,7 +85,7 @@ def contact_forces(
             tol,
             unit="N",
             where=_where(t, ks, foot_names[is_]),
-            description="max force norm on swing feet",
+            description="max force norm on feet not loaded (swing, or lifting off at this knot)",
         ),
     ]
 

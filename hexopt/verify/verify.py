@@ -75,10 +75,11 @@ def verify_trajectory(
     dyn = evaluate_grid(model, kn.q, kn.v, kn.a, kn.forces, foot_ids)
     out.append(checks.base_wrench(kn.t, dyn.residual, weight, WRENCH_REL_TOL))
     normals = _normals(trajectory, kn.footholds)
+    loaded = loaded_feet(kn.contact)
     out += checks.contact_forces(
         kn.t,
         kn.forces,
-        kn.contact,
+        loaded,
         normals,
         trajectory.mu,
         float(settings.get("min_normal_force", 0.0)),
@@ -129,7 +130,7 @@ def verify_trajectory(
     )
     com_margin = float(settings.get("com_margin", -1.0))
     if com_margin >= 0.0:
-        out.append(checks.support_margin(kn.t, dyn.com, kn.footholds, kn.contact, com_margin, 1e-6))
+        out.append(checks.support_margin(kn.t, dyn.com, kn.footholds, loaded, com_margin, 1e-6))
     times["knots"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -149,6 +150,18 @@ def verify_trajectory(
         out.append(_force_qp_check(trajectory, dyn, normals, weight))
         times["force_qp"] = time.perf_counter() - start
     return VerificationReport(tuple(out), source, times)
+
+
+def loaded_feet(contact: np.ndarray) -> np.ndarray:
+    """Feet that may carry force at each knot: in contact at this knot and the next one.
+
+    A foot on its foothold at the knot where it lifts off carries no force there (the
+    acceleration held over the next interval must be produced without it); it must not pull or
+    push either, so the zero-force check covers it.
+    """
+    out = np.array(contact, dtype=bool)
+    out[:-1] &= out[1:]
+    return out
 
 
 def _check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
@@ -276,9 +289,10 @@ def _dense_rule_error(kn: Any, de: Any, model: pin.Model) -> float:
 
 def _force_qp_check(trajectory: Trajectory, dyn: Any, normals: np.ndarray, weight: float) -> Check:
     kn = trajectory.knots
+    loaded = loaded_feet(kn.contact)
     residuals = np.zeros(kn.n)
     for k in range(kn.n):
-        stance = np.flatnonzero(kn.contact[k])
+        stance = np.flatnonzero(loaded[k])
         result = solve_force_qp(
             dyn.jacobians[k, stance][:, :, :6], dyn.rnea[k, :6], normals[k, stance], trajectory.mu
         )
@@ -308,7 +322,7 @@ def _dense_copy_checks(
         de.contact,
         normals,
         trajectory.mu,
-        float(trajectory.settings.get("min_normal_force", 0.0)),
+        0.0,  # between knots: unilateral contact (the minimum normal force is a knot margin)
         FORCE_TOL * weight,
         trajectory.foot_names,
     )

@@ -9,8 +9,10 @@ that solver (``ru_maxrss``, monotonic over the run). Run with ``hexopt bench tra
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -106,7 +108,10 @@ def run(args: argparse.Namespace) -> dict:
     terrain = make_terrain(args.terrain, **params)
     plan = tripod_walk_plan(robot, terrain, args.steps, args.step_length)
     names = [s.strip() for s in args.solvers.split(",") if s.strip()]
-    results = [_one_solver(name, plan, terrain, robot, args) for name in names]
+    results = []
+    for name in names:
+        results.append(_one_solver(name, plan, terrain, robot, args))
+        print(json.dumps(results[-1], default=str), file=sys.stderr, flush=True)  # progress
     return {
         "problem": {
             "robot": robot.name,
