@@ -29,7 +29,7 @@ def test_bilinear_is_exact_on_a_plane(u, v):
 
 
 def test_casadi_interpolants_match_numpy():
-    """The linear CasADi interpolant equals the bilinear surface; the B-spline is exact on a plane."""
+    """The linear CasADi interpolant is the bilinear surface; the B-spline is exact on a plane."""
     rng = np.random.default_rng(0)
     hm = HeightMap(rng.uniform(0, 0.05, (15, 12)), 0.01)
     lin, spl = hm.casadi_interpolant("linear"), plane().casadi_interpolant()
