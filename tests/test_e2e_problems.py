@@ -19,6 +19,8 @@ from hexopt.paths import problems_dir
 from hexopt.pipeline import customise_problem, format_summary, run_problem
 
 PROBLEMS = sorted(problems_dir().glob("*.toml"))
+#: The default problem runs through the command line, with every picture, in test_e2e_cli.
+SOLVED_HERE = [p for p in PROBLEMS if p.stem != "default"]
 
 
 def test_the_issue_problems_are_shipped():
@@ -29,7 +31,7 @@ def test_the_issue_problems_are_shipped():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
+@pytest.mark.parametrize("path", SOLVED_HERE, ids=[p.stem for p in SOLVED_HERE])
 def test_shipped_problem_is_solved_and_verified(path, tmp_path):
     """The problem's trajectory converges and passes every verification check."""
     problem = customise_problem(load_problem(path), out_dir=tmp_path / "out")
