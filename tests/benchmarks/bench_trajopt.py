@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
+import queue as queue_module
 import resource
 import statistics
 import sys
@@ -33,6 +35,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-iter", type=int, default=300, help="solver iteration limit")
     parser.add_argument(
         "--sqp-max-iter", type=int, default=30, help="iteration limit of sqpmethod (30)"
+    )
+    parser.add_argument(
+        "--solver-timeout",
+        type=float,
+        default=600.0,
+        help="wall-time limit per solver [s]; each solver runs in its own process (600)",
     )
     parser.add_argument(
         "--solvers",
@@ -95,6 +103,33 @@ def _one_solver(name: str, plan: Any, terrain: Any, robot: Any, args: argparse.N
     }
 
 
+def _worker(queue: Any, name: str, plan: Any, terrain: Any, args: argparse.Namespace) -> None:
+    from hexopt.robot import load_robot
+
+    try:
+        queue.put(_one_solver(name, plan, terrain, load_robot("snake_monster"), args))
+    except Exception as error:  # noqa: BLE001 - reported as the solver's result
+        queue.put({"solver": name, "error": f"{type(error).__name__}: {error}"})
+
+
+def _in_subprocess(
+    name: str, plan: Any, terrain: Any, robot: Any, args: argparse.Namespace
+) -> dict:
+    """Run one solver in a forked process so that a hanging back-end can be stopped."""
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    process = context.Process(target=_worker, args=(queue, name, plan, terrain, args))
+    process.start()
+    try:
+        return queue.get(timeout=args.solver_timeout)
+    except queue_module.Empty:
+        return {"solver": name, "timed_out": f"no result within {args.solver_timeout:.0f} s"}
+    finally:
+        if process.is_alive():
+            process.kill()
+        process.join()
+
+
 def run(args: argparse.Namespace) -> dict:
     """Run the benchmark; returns the figures per solver."""
     from hexopt.robot import load_robot
@@ -110,7 +145,7 @@ def run(args: argparse.Namespace) -> dict:
     names = [s.strip() for s in args.solvers.split(",") if s.strip()]
     results = []
     for name in names:
-        results.append(_one_solver(name, plan, terrain, robot, args))
+        results.append(_in_subprocess(name, plan, terrain, robot, args))
         print(json.dumps(results[-1], default=str), file=sys.stderr, flush=True)  # progress
     return {
         "problem": {
