@@ -45,7 +45,7 @@ class CostWeights:
     body_level: float = 10.0
     body_tracking: float = 1e2
     swing_tracking: float = 1e2
-    stance_velocity: float = 1e4
+    stance_velocity: float = 1e5
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -112,7 +112,7 @@ class TrajoptOptions:
     com_margin: float = 0.01
     clearance: float = 0.02
     clearance_ramp: float = 0.25
-    clearance_margin: float = 0.003
+    clearance_margin: float = 0.005
     swing_samples: int = 2
     step_height_fraction: float = 0.8
     rest_at_ends: bool = True

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -90,7 +90,7 @@ def optimize_to_files(
     finally:
         if staged.exists():
             staged.unlink()
-    report_path = write_json_atomic(
-        folder / "report.json", build_report(result, verification, target)
-    )
+    verification = replace(verification, source=str(target))
+    report = build_report(result, verification, target)
+    report_path = write_json_atomic(folder / "report.json", report)
     return OptimizeOutcome(result, verification, target, report_path, passed)
