@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -112,7 +113,9 @@ def render_animation(
         ax.view_init(elev=24, azim=-58)
         half = window / 2
         ax.set_box_aspect((1.0, 1.0, max((top - bottom) / window, 0.2)), zoom=1.25)
-        fig.get_layout_engine().set(w_pad=0, h_pad=0)
+        engine: Any = fig.get_layout_engine()
+        if engine is not None:
+            engine.set(w_pad=0, h_pad=0)
         ax.set_xlabel("x [m]", labelpad=-6)
         ax.set_ylabel("y [m]", labelpad=-6)
         ax.set_zlabel("z [m]", labelpad=-6)
@@ -149,7 +152,7 @@ def render_animation(
                 vmin=float(terrain.heights.min()),
                 vmax=float(terrain.heights.max()) + 0.05,
             )
-        writer = PillowWriter(fps=fps)
+        writer = PillowWriter(fps=max(1, round(fps)))
 
         def write(tmp: Path) -> None:
             with writer.saving(fig, str(tmp), dpi):

@@ -62,7 +62,7 @@ def leg_colours(n: int) -> list[Any]:
 @contextmanager
 def paper_style() -> Iterator[None]:
     """Context in which figures get :data:`PAPER_STYLE`."""
-    with mpl.rc_context(PAPER_STYLE):
+    with mpl.rc_context(PAPER_STYLE):  # type: ignore[arg-type]
         yield
 
 
