@@ -92,3 +92,19 @@ def test_batch_equals_loop():
     batch = stability_margins(feet, stance, pts)
     single = [stability_margin(f, s, p) for f, s, p in zip(feet, stance, pts)]
     assert batch == pytest.approx(single)
+
+
+def test_collinear_feet_give_one_halfplane_per_hull_edge():
+    """Three stance feet on one hull edge yield that edge once: at most one row per hull edge."""
+    feet = np.array([[0.0, 0.0], [0.1, 0.0], [0.2, 0.0], [0.2, 0.3], [0.1, 0.3], [0.0, 0.3]])
+    A, b = support_halfplanes(feet)
+    assert len(A) == len(ConvexHull(feet).vertices) == 4
+    assert np.min(b - A @ np.array([0.1, 0.15])) == pytest.approx(0.1)
+
+
+def test_feet_on_one_line_give_its_two_sides():
+    """Stance feet all on one line give the line's two half-planes, nothing repeated."""
+    feet = np.array([[0.0, 0.0], [0.1, 0.0], [0.2, 0.0], [5.0, 5.0]])
+    A, b = support_halfplanes(feet, np.array([True, True, True, False]))
+    assert len(A) == 2
+    np.testing.assert_allclose(np.sort(A[:, 1]), [-1.0, 1.0])

@@ -121,7 +121,21 @@ def support_halfplanes(
     normals, anchors, pos, neg = _edge_normals(feet_a, stance_a)
     rows = np.concatenate([-normals[0][pos[0]], normals[0][neg[0]]])
     anchor = np.concatenate([anchors[0][pos[0]], anchors[0][neg[0]]])
-    return rows, np.einsum("ec,ec->e", rows, anchor)
+    return _distinct_halfplanes(rows, np.einsum("ec,ec->e", rows, anchor))
+
+
+def _distinct_halfplanes(
+    rows: NDArray[np.float64], offsets: NDArray[np.float64], tol: float = 1e-9
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Drop repeated half-planes: feet collinear on a hull edge give one edge per foot pair."""
+    keep: list[int] = []
+    for e in range(len(rows)):
+        if not any(
+            np.abs(rows[e] - rows[k]).max() <= tol and abs(offsets[e] - offsets[k]) <= tol
+            for k in keep
+        ):
+            keep.append(e)
+    return rows[keep], offsets[keep]
 
 
 def polygon_centroid(feet: ArrayLike, stance: ArrayLike | None = None) -> NDArray[np.float64]:
