@@ -139,9 +139,9 @@ def assert_success(
 
 
 DEFAULT_NOT_YET = (
-    "measured 2026-12-13 09:11 UTC: the default's 25-phase NLP stopped at IPOPT's 300-iteration "
-    "limit after 2047 s (11 CPU-min) and failed stance_foot_velocity; hexopt plan reported it "
-    "(exit 4, trajectory.rejected.npz)"
+    "non-strict until green in CI: at 09:11 UTC the default's 25-phase NLP stopped at 300 "
+    "IPOPT iterations (2047 s); with trajopt as of 09:19 it converged (82 iterations, NLP 395 s "
+    "on the shared machine) and verified"
 )
 COLLINEAR_FEET = (
     "measured 2026-12-13 09:03 UTC: footsteps.support.support_halfplanes returns 7 rows for 6 "

@@ -5,12 +5,12 @@ wall-time budget (``HEXOPT_E2E_TIMEOUT`` seconds, default 240) so that the slow 
 inside CI's time; a run over budget fails like a run that did not converge. The summary of
 each run is appended to ``$HEXOPT_E2E_LOG`` when that variable names a file.
 
-Known state (measured on the shared 2-core machine, 2026-12-13 09:11 UTC, trajopt as of
-08:37): the default problem (25 phases, 75 steps) stopped at IPOPT's 300-iteration limit after
-2047 s wall / 11 CPU-min and its trajectory failed ``stance_foot_velocity``; the other shipped
-problems have plans of the same size and were not measured in time. They are marked
-``xfail(strict=False)`` with that reason: each still runs and reports, an XPASS shows the day
-it is fixed, and a failure does not block CI.
+Known state (measured on the shared 2-core machine, 2026-12-13, trajopt as of 09:19 UTC):
+flat (24 phases) and gap (16 phases) converged and verified in 204 s and 181 s; real_dem did
+not finish within the budget while another solve shared the machine; the others were still
+running at the deadline. The default (via the CLI test) converged and verified in 414 s. The
+tests are marked ``xfail(strict=False)`` until they are green in CI: each still runs and
+reports (XPASS when it passes), and a failure does not block CI.
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ PROBLEMS = sorted(problems_dir().glob("*.toml"))
 SOLVED_HERE = [p for p in PROBLEMS if p.stem != "default"]
 TIMEOUT = float(os.environ.get("HEXOPT_E2E_TIMEOUT", "240"))
 NOT_YET = (
-    "whole-body NLPs of 20-30 phase plans did not converge within budget when measured "
-    "(default: IPOPT max_iter 300 after 2047 s, stance_foot_velocity failed); see module doc"
+    "non-strict until green in CI: 16-30 phase whole-body NLPs take minutes each and not every "
+    "problem was measured converged within budget (see module doc)"
 )
 
 
