@@ -5,10 +5,10 @@ wall-time budget (``HEXOPT_E2E_TIMEOUT`` seconds, default 240) so that the slow 
 inside CI's time; a run over budget fails like a run that did not converge. The summary of
 each run is appended to ``$HEXOPT_E2E_LOG`` when that variable names a file.
 
-Known state (measured on the shared 2-core machine, 2026-12-13, trajopt as of 09:19 UTC):
-flat (24 phases) and gap (16 phases) converged and verified in 204 s and 181 s; real_dem did
-not finish within the budget while another solve shared the machine; the others were still
-running at the deadline. The default (via the CLI test) converged and verified in 414 s. The
+Known state (measured on the shared 2-core machine, 2026-12-13 09:15-09:45 UTC, 240 s budget):
+converged and verified — flat (24 phases, 204 s), gap (16, 181 s), rubble (25, 190 s), stairs
+(20, 215 s), stepping_stones (15, 73 s); the default (via the CLI test, 25 phases) in 414 s;
+over budget — real_dem and rough (while another solve shared the machine) and slope. The
 tests are marked ``xfail(strict=False)`` until they are green in CI: each still runs and
 reports (XPASS when it passes), and a failure does not block CI.
 """
