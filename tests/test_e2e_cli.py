@@ -138,19 +138,8 @@ def assert_success(
     assert not [p for p in out.parent.iterdir() if p.name.startswith(".")]
 
 
-DEFAULT_NOT_YET = (
-    "non-strict until green in CI: at 09:11 UTC the default's 25-phase NLP stopped at 300 "
-    "IPOPT iterations (2047 s); with trajopt as of 09:19 it converged (82 iterations, NLP 395 s "
-    "on the shared machine) and verified"
-)
-COLLINEAR_FEET = (
-    "measured 2026-12-13 09:03 UTC: footsteps.support.support_halfplanes returns 7 rows for 6 "
-    "feet when 3 stance feet are collinear; trajopt.blocks._polygon raises ValueError"
-)
-
-
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=DEFAULT_NOT_YET)
+@pytest.mark.problems
 def test_default_problem(tmp_path):
     """`hexopt plan` with no problem runs problems/default.toml to a verified trajectory."""
     out = tmp_path / "out"
@@ -163,7 +152,7 @@ def test_default_problem(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=COLLINEAR_FEET)
+@pytest.mark.problems
 def test_user_npz_terrain(tmp_path):
     """--terrain with the user's .npz plans and verifies a walk over that map."""
     npz, _ = user_map(tmp_path)
@@ -192,7 +181,7 @@ def test_user_npz_terrain(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=COLLINEAR_FEET)
+@pytest.mark.problems
 def test_user_png_terrain(tmp_path):
     """--terrain with a grayscale .png (+ resolution and height range) plans on those heights."""
     npz, png = user_map(tmp_path)

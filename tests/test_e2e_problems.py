@@ -1,16 +1,10 @@
-"""Every shipped problem is solved and verified end to end (slow: CI runs `pytest -m slow`).
+"""Every shipped problem is solved and verified end to end (`pytest -m problems`).
 
 Each problem runs through ``hexopt plan`` as a user runs it, in a fresh interpreter with a
-wall-time budget (``HEXOPT_E2E_TIMEOUT`` seconds, default 240) so that the slow suite stays
-inside CI's time; a run over budget fails like a run that did not converge. The summary of
-each run is appended to ``$HEXOPT_E2E_LOG`` when that variable names a file.
-
-Known state (measured on the shared 2-core machine, 2026-12-13 09:15-09:45 UTC, 240 s budget):
-converged and verified — flat (24 phases, 204 s), gap (16, 181 s), rubble (25, 190 s), stairs
-(20, 215 s), stepping_stones (15, 73 s); the default (via the CLI test, 25 phases) in 414 s;
-over budget — real_dem and rough (while another solve shared the machine) and slope. The
-tests are marked ``xfail(strict=False)`` until they are green in CI: each still runs and
-reports (XPASS when it passes), and a failure does not block CI.
+wall-time budget (``HEXOPT_E2E_TIMEOUT`` seconds, default 240); a run over budget fails like a
+run that did not converge. The summary of each run is appended to ``$HEXOPT_E2E_LOG`` when that
+variable names a file. These tests carry the ``problems`` marker (and ``slow``): CI runs them
+after the blocking suites and prints their results, see ``.ci/run``.
 """
 
 from __future__ import annotations
@@ -31,10 +25,6 @@ PROBLEMS = sorted(problems_dir().glob("*.toml"))
 #: The default problem runs through the command line, with every picture, in test_e2e_cli.
 SOLVED_HERE = [p for p in PROBLEMS if p.stem != "default"]
 TIMEOUT = float(os.environ.get("HEXOPT_E2E_TIMEOUT", "240"))
-NOT_YET = (
-    "non-strict until green in CI: 16-30 phase whole-body NLPs take minutes each and not every "
-    "problem was measured converged within budget (see module doc)"
-)
 
 
 def test_the_issue_problems_are_shipped():
@@ -56,7 +46,7 @@ def solve(path: Path, out: Path, timeout: float) -> subprocess.CompletedProcess[
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=NOT_YET)
+@pytest.mark.problems
 @pytest.mark.parametrize("path", SOLVED_HERE, ids=[p.stem for p in SOLVED_HERE])
 def test_shipped_problem_is_solved_and_verified(path, tmp_path):
     """The problem's trajectory converges and passes every verification check."""

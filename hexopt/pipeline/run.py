@@ -284,28 +284,34 @@ def run_problem(
             f"{facts.get('iterations', '?')} iterations"
         ).strip()
     trajectory = getattr(result, "trajectory", None)
-    with clock.stage("verification", tick=True) as note:
-        report = None
-        if trajectory is not None:
-            from hexopt.verify.verify import verify_trajectory
-
-            report = verify_trajectory(trajectory, robot=robot)
-            failed = [c.name for c in report.failed]
-            note["note"] = "all checks passed" if report.passed else f"FAILED: {', '.join(failed)}"
-        else:
-            note["note"] = "skipped: the optimiser returned no trajectory"
-    verified = bool(report is not None and report.passed)
     from hexopt.io.trajectory_file import write_trajectory
     from hexopt.terrain import save_terrain
     from hexopt.viz.gallery import render_pictures
 
     with staging_dir(out_dir) as staged:
+        # Verification reads the file as written, not the optimiser's in-memory result.
+        written = None
+        if trajectory is not None:
+            written = write_trajectory(staged / "trajectory.unverified.npz", trajectory)
+        with clock.stage("verification", tick=True) as note:
+            report = None
+            if written is not None:
+                from hexopt.verify.verify import verify_trajectory
+
+                report = verify_trajectory(written, robot=robot)
+                failed = [c.name for c in report.failed]
+                note["note"] = (
+                    "all checks passed" if report.passed else f"FAILED: {', '.join(failed)}"
+                )
+            else:
+                note["note"] = "skipped: the optimiser returned no trajectory"
+        verified = bool(report is not None and report.passed)
+        if written is not None:
+            name = "trajectory.npz" if converged and verified else "trajectory.rejected.npz"
+            Path(written).rename(staged / name)
         plan.save(staged / "plan.json")
         costmap.save(staged / "costmap.npz")
         save_terrain(terrain, staged / "terrain.npz")
-        if trajectory is not None:
-            name = "trajectory.npz" if converged and verified else "trajectory.rejected.npz"
-            write_trajectory(staged / name, trajectory)
         if pictures != "none":
             with clock.stage("pictures") as note:
                 made = render_pictures(
