@@ -157,6 +157,7 @@ def test_rough_terrain_walk_passes_every_check(tmp_path, robot, name):
 
 
 @pytest.mark.slow
+@pytest.mark.solvers
 def test_fatrop_solves_a_flat_step(robot, flat):
     """fatrop solves a one-step flat walk (force-rate term dropped) and its trajectory verifies.
 
