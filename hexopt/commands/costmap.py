@@ -9,56 +9,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
-from hexopt.errors import ConfigError
-
-
-def add_terrain_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``TERRAIN`` (name or file), ``-p KEY=VALUE``, ``--resolution``, ``--height-range``."""
-    parser.add_argument("terrain", metavar="TERRAIN", help="terrain name or .npz/.npy/image file")
-    parser.add_argument(
-        "-p",
-        "--param",
-        action="append",
-        metavar="KEY=VALUE",
-        help="generator parameter (SI units), repeatable, e.g. -p seed=3",
-    )
-    parser.add_argument("--resolution", type=float, metavar="M", help="[m/cell] of .npy/image")
-    parser.add_argument(
-        "--height-range",
-        type=float,
-        nargs=2,
-        metavar=("LOW", "HIGH"),
-        help="heights [m] of black and white pixels of an image",
-    )
-
-
-def open_terrain_from_args(args: argparse.Namespace) -> Any:
-    """Open the terrain named by :func:`add_terrain_arguments`' options.
-
-    Raises:
-        UnknownTerrainError: neither a terrain name nor an existing file.
-        ConfigError: generator parameters given for a file.
-
-    """
-    from hexopt.commands.terrain import parse_params
-    from hexopt.terrain import open_terrain, terrain_names
-
-    params = parse_params(args.param)
-    options = {"resolution": args.resolution, "height_range": args.height_range}
-    if args.terrain in terrain_names():
-        extra = {key: value for key, value in options.items() if value is not None}
-        return open_terrain(args.terrain, **(extra | params))
-    if params:
-        raise ConfigError("-p", args.param, "generator parameters need a terrain name, not a file")
-    return open_terrain(args.terrain, **options)
+from hexopt.terrain.arguments import add_terrain_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``hexopt costmap``."""
     parser = subparsers.add_parser("costmap", help="foothold cost map of a terrain (npz + png)")
-    add_terrain_arguments(parser)
+    add_terrain_arguments(parser, metavar="TERRAIN")
     parser.add_argument(
         "--model",
         default="default",
@@ -77,8 +35,9 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.io.atomic import ensure_output_dir
     from hexopt.learning import compute_costmap
     from hexopt.learning.plot import plot_costmap
+    from hexopt.terrain.arguments import terrain_from_args
 
-    heightmap = open_terrain_from_args(args)
+    heightmap = terrain_from_args(args)
     model = None if args.model == "default" else args.model
     oracle = None
     if args.model == "oracle":

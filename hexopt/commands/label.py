@@ -18,10 +18,10 @@ NON_INTERACTIVE = {"agg", "pdf", "ps", "svg", "cairo", "template", "pgf"}
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``hexopt label``."""
-    from hexopt.commands.costmap import add_terrain_arguments
+    from hexopt.terrain.arguments import add_terrain_arguments
 
     parser = subparsers.add_parser("label", help="label terrain patches good / bad (expert tool)")
-    add_terrain_arguments(parser)
+    add_terrain_arguments(parser, metavar="TERRAIN")
     parser.add_argument("--n", type=int, default=50, help="patches in the session [50]")
     parser.add_argument("--out", type=Path, required=True, metavar="CSV", help="label file")
     parser.add_argument("--seed", type=int, default=0, help="seed of the cell draw [0]")
@@ -38,11 +38,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run a labelling session (interactive, or by the oracle)."""
-    from hexopt.commands.costmap import open_terrain_from_args
     from hexopt.learning.labeller import Labeller
     from hexopt.learning.oracle import robot_oracle_config
+    from hexopt.terrain.arguments import terrain_from_args
 
-    heightmap = open_terrain_from_args(args)
+    heightmap = terrain_from_args(args)
     labeller = Labeller(
         heightmap,
         args.n,
