@@ -256,7 +256,7 @@ def _check_types(options: TrajoptOptions) -> None:
             expected = " or ".join(t.__name__ for t in types)
             raise ConfigError(name, value, f"must be of type {expected}")
         if float in types and not isinstance(value, bool):
-            object.__setattr__(options, name, float(value))
+            object.__setattr__(options, name, float(value))  # type: ignore[arg-type]
     if options.mu is not None:
         if isinstance(options.mu, bool) or not isinstance(options.mu, (int, float)):
             raise ConfigError("mu", options.mu, "must be a number or left out")

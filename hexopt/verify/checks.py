@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from hexopt.verify.report import Check
 
 
-def _where(t: NDArray[np.float64], k: int, label: str = "") -> str:
+def _where(t: NDArray[np.float64], k: int | np.integer, label: str = "") -> str:
     return f"sample {k}, t={t[k]:.3f} s" + (f", {label}" if label else "")
 
 
