@@ -13,6 +13,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from hexopt.terrain.arguments import add_terrain_file_options
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``hexopt footsteps``."""
@@ -29,13 +31,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="terrain file (.npz/.npy/image) replacing [terrain]",
     )
-    parser.add_argument(
-        "--resolution", type=float, metavar="M", help="cell size [m/cell] of a .npy/image terrain"
-    )
-    parser.add_argument(
-        "--height-range", type=float, nargs=2, metavar=("LOW", "HIGH"),
-        help="heights [m] of black and white pixels of an image terrain",
-    )  # fmt: skip
+    add_terrain_file_options(parser)
     parser.add_argument(
         "--costmap", metavar="MODEL", help="'default', 'oracle' or a model file ([costmap] model)"
     )
@@ -58,11 +54,12 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.pipeline import customise_problem
     from hexopt.robot import load_robot
     from hexopt.terrain import save_terrain
+    from hexopt.terrain.arguments import terrain_file_options
 
     problem = customise_problem(
         load_problem(args.problem),
         terrain_file=args.terrain,
-        terrain_options={"resolution": args.resolution, "height_range": args.height_range},
+        terrain_options=terrain_file_options(args),
         out_dir=args.out,
     )
     if args.costmap:

@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from hexopt.errors import NotConvergedError, VerificationError
+from hexopt.terrain.arguments import add_terrain_file_options
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,23 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="terrain file replacing [terrain]: "
         ".npz (heights, resolution, origin), .npy or a grayscale image",
     )
-    parser.add_argument(
-        "--resolution", type=float, metavar="M", help="cell size [m/cell] of a .npy/image terrain"
-    )
-    parser.add_argument(
-        "--height-range",
-        type=float,
-        nargs=2,
-        metavar=("LOW", "HIGH"),
-        help="heights [m] of black and white pixels of an image terrain",
-    )
-    parser.add_argument(
-        "--origin",
-        type=float,
-        nargs=2,
-        metavar=("X", "Y"),
-        help="world position [m] of cell (0, 0) of a .npy/image terrain",
-    )
+    add_terrain_file_options(parser)
     parser.add_argument("--goal", type=float, nargs=2, metavar=("X", "Y"), help="goal [m]")
     parser.add_argument("--out", type=Path, metavar="DIR", help="output folder ([output] dir)")
     parser.add_argument(
@@ -65,13 +50,10 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.io.problem import load_problem
     from hexopt.paths import problems_dir
     from hexopt.pipeline import customise_problem, format_summary, run_problem
+    from hexopt.terrain.arguments import terrain_file_options
 
     path = args.problem if args.problem is not None else problems_dir() / "default.toml"
-    options = {
-        "resolution": args.resolution,
-        "height_range": args.height_range,
-        "origin": args.origin,
-    }
+    options = terrain_file_options(args)
     problem = customise_problem(
         load_problem(path),
         terrain_file=args.terrain,

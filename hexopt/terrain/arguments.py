@@ -53,17 +53,33 @@ def add_terrain_arguments(parser: argparse.ArgumentParser, metavar: str = "FILE|
         metavar="KEY=VALUE",
         help="generator parameter (SI units), repeatable, e.g. -p riser=0.05 -p seed=3",
     )
-    parser.add_argument("--resolution", type=float, metavar="M", help="[m/cell] of .npy/image")
+    add_terrain_file_options(parser)
+
+
+def add_terrain_file_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--resolution``, ``--height-range`` and ``--origin``: how to read a terrain file."""
+    parser.add_argument(
+        "--resolution", type=float, metavar="M", help="cell size [m/cell] of a .npy/image terrain"
+    )
     parser.add_argument(
         "--height-range",
         type=float,
         nargs=2,
         metavar=("LOW", "HIGH"),
-        help="heights [m] of black and white pixels of an image",
+        help="heights [m] of black and white pixels of an image terrain",
     )
     parser.add_argument(
         "--origin", type=float, nargs=2, metavar=("X", "Y"), help="world (x, y) [m] of cell (0, 0)"
     )
+
+
+def terrain_file_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The ``resolution``, ``height_range``, ``origin`` options given (None where not given)."""
+    return {
+        "resolution": getattr(args, "resolution", None),
+        "height_range": getattr(args, "height_range", None),
+        "origin": getattr(args, "origin", None),
+    }
 
 
 def terrain_from_args(args: argparse.Namespace) -> HeightMap:
@@ -78,11 +94,7 @@ def terrain_from_args(args: argparse.Namespace) -> HeightMap:
 
     """
     params = parse_params(getattr(args, "param", None))
-    file_options = {
-        "resolution": getattr(args, "resolution", None),
-        "height_range": getattr(args, "height_range", None),
-        "origin": getattr(args, "origin", None),
-    }
+    file_options = terrain_file_options(args)
     if args.terrain in terrain_names():
         extra = {key: value for key, value in file_options.items() if value is not None}
         return open_terrain(args.terrain, **(extra | params))
