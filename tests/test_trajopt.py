@@ -167,3 +167,12 @@ def test_fatrop_solves_a_flat_step(robot, flat):
     result = optimize_plan(plan, flat, robot, FAST.with_(solver="fatrop", diagnose=False))
     assert result.converged, result.summary()
     assert verify_trajectory(result.trajectory, robot=robot).passed
+
+
+def test_iteration_callback_counts_every_solver_iteration(robot, flat):
+    """on_iteration sees 0 (the initial point), then each iteration up to the final count."""
+    plan = tripod_walk_plan(robot, flat, n_steps=1, step_length=0.06)
+    seen: list[int] = []
+    result = optimize_plan(plan, flat, robot, FAST.with_(diagnose=False), on_iteration=seen.append)
+    assert result.converged, result.summary()
+    assert seen == list(range(result.iterations + 1))

@@ -32,6 +32,7 @@ def test_from_dict_reads_nested_weights():
         ({"weights": {"torqe": 1.0}}, "trajopt.weights.torqe"),
         ({"weights": {"torque": -1.0}}, "trajopt.weights.torque"),
         ({"mu": True}, "trajopt.mu"),
+        ({"linear_solver_ordering": "nested"}, "trajopt.linear_solver_ordering"),
     ],
 )
 def test_bad_tables_name_the_key(table, key):
@@ -49,3 +50,16 @@ def test_direct_construction_validates():
     assert info.value.field == "friction" and "pyramid" in info.value.hint
     with pytest.raises(ConfigError):
         TrajoptOptions().with_(clearance_ramp=0.7)
+
+
+@pytest.mark.parametrize(("name", "code"), [("amd", 0), ("qamd", 6), ("auto", 7)])
+def test_ordering_reaches_ipopt_as_mumps_pivot_order(name, code):
+    """linear_solver_ordering is passed to IPOPT as MUMPS's pivot-order code."""
+    from types import SimpleNamespace
+
+    from hexopt.trajopt.solvers import _plugin_options
+
+    nlp = SimpleNamespace(derivatives=None)
+    plugin, settings = _plugin_options(nlp, TrajoptOptions(linear_solver_ordering=name))
+    assert plugin == "ipopt"
+    assert settings["ipopt"]["mumps_pivot_order"] == code

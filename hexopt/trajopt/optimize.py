@@ -7,6 +7,7 @@ and the most violated constraints by name, knot and time.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -223,6 +224,7 @@ def optimize_plan(
     options: TrajoptOptions | None = None,
     *,
     twin: Any = None,
+    on_iteration: Callable[[int], None] | None = None,
 ) -> TrajoptResult:
     """Optimise the whole-body trajectory of ``plan`` on ``terrain``.
 
@@ -232,6 +234,8 @@ def optimize_plan(
         robot: Loaded :class:`hexopt.robot.Robot` of the plan.
         options: NLP options (default :class:`TrajoptOptions`).
         twin: Its :class:`hexopt.robot.SymbolicTwin` (built here if not given).
+        on_iteration: Called with the iteration count after every solver iteration (IPOPT,
+            sqpmethod), e.g. to drive a progress bar.
 
     Raises:
         ConfigError: the plan's legs are not the robot's.
@@ -239,6 +243,6 @@ def optimize_plan(
     """
     options = options or TrajoptOptions()
     prepared = prepare_problem(plan, terrain, robot, options, twin=twin)
-    solver, setup = make_solver(prepared.nlp, options)
+    solver, setup = make_solver(prepared.nlp, options, on_iteration)
     out = run_solver(solver, prepared.nlp, options, setup)
     return finish(prepared, out, robot, terrain, options)

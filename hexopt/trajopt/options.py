@@ -18,6 +18,8 @@ QP_SOLVERS = ("qpoases", "osqp")
 DYNAMICS = ("full",)
 FRICTION_MODELS = ("pyramid", "cone")
 LINEAR_SOLVERS = ("mumps",)
+#: MUMPS fill-reducing orderings by name (IPOPT's ``mumps_pivot_order``); ``auto`` lets MUMPS pick.
+MUMPS_ORDERINGS = {"amd": 0, "amf": 2, "scotch": 3, "pord": 4, "metis": 5, "qamd": 6, "auto": 7}
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,10 @@ class TrajoptOptions:
             ``"sqpmethod"``.
         qp_solver: QP solver of ``sqpmethod``: ``"qpoases"`` or ``"osqp"``.
         linear_solver: IPOPT's sparse linear solver (``"mumps"`` ships in the CasADi wheel).
+        linear_solver_ordering: MUMPS fill-reducing ordering of the KKT matrix: ``"amd"``
+            (default), ``"qamd"``, ``"amf"``, ``"pord"``, ``"scotch"``, ``"metis"`` (the last two
+            only if this MUMPS has them) or ``"auto"`` (MUMPS chooses). On the shipped problems
+            ``amd`` took fewer IPOPT iterations than ``auto`` (``hexopt bench problems``).
         knots_per_phase: Knot intervals per plan phase (>= 2).
         dynamics: ``"full"``: base rows of the rigid-body inverse dynamics equal the contact
             wrench at every knot.
@@ -104,6 +110,7 @@ class TrajoptOptions:
     solver: str = "ipopt"
     qp_solver: str = "qpoases"
     linear_solver: str = "mumps"
+    linear_solver_ordering: str = "amd"
     knots_per_phase: int = 6
     dynamics: str = "full"
     friction: str = "pyramid"
@@ -132,6 +139,7 @@ class TrajoptOptions:
         _choice("solver", self.solver, SOLVERS)
         _choice("qp_solver", self.qp_solver, QP_SOLVERS)
         _choice("linear_solver", self.linear_solver, LINEAR_SOLVERS)
+        _choice("linear_solver_ordering", self.linear_solver_ordering, tuple(MUMPS_ORDERINGS))
         _choice("dynamics", self.dynamics, DYNAMICS)
         _choice("friction", self.friction, FRICTION_MODELS)
         _at_least("knots_per_phase", self.knots_per_phase, 2)
@@ -224,6 +232,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "solver": (str,),
     "qp_solver": (str,),
     "linear_solver": (str,),
+    "linear_solver_ordering": (str,),
     "knots_per_phase": (int,),
     "dynamics": (str,),
     "friction": (str,),

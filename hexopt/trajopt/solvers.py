@@ -17,6 +17,7 @@ their status, never a false success.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,7 +26,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import SolverNotFoundError
-from hexopt.trajopt.options import SOLVERS, TrajoptOptions
+from hexopt.trajopt.options import MUMPS_ORDERINGS, SOLVERS, TrajoptOptions
+from hexopt.trajopt.progress import iteration_callback
 from hexopt.trajopt.transcription import WalkingNLP
 
 SUCCESS_STATUSES = {"Solve_Succeeded", "Solved_To_Acceptable_Level", "SUCCESS", "Success"}
@@ -77,6 +79,7 @@ def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict
                 "tol": options.tolerance,
                 "constr_viol_tol": options.constraint_tolerance,
                 "linear_solver": options.linear_solver,
+                "mumps_pivot_order": MUMPS_ORDERINGS[options.linear_solver_ordering],
                 "mu_strategy": "adaptive",
                 "sb": "yes",
             }
@@ -128,8 +131,15 @@ def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict
     }
 
 
-def make_solver(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[ca.Function, float]:
+def make_solver(
+    nlp: WalkingNLP,
+    options: TrajoptOptions,
+    on_iteration: Callable[[int], None] | None = None,
+) -> tuple[ca.Function, float]:
     """Create the CasADi solver for ``nlp``; returns it and the setup time [s].
+
+    ``on_iteration(k)``, if given, is called after every iteration of IPOPT or sqpmethod (fatrop
+    has no such hook).
 
     Raises:
         SolverNotFoundError: the back-end (or the QP solver of sqpmethod) is not available.
@@ -141,8 +151,13 @@ def make_solver(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[ca.Function, 
             plugin if plugin != "sqpmethod" else f"sqpmethod/{options.qp_solver}",
             available_solvers(),
         )
+    callback = None
+    if on_iteration is not None and plugin != "fatrop":
+        callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration)
+        plugin_options = plugin_options | {"iteration_callback": callback}
     start = time.perf_counter()
     solver = ca.nlpsol("walking_nlp", plugin, nlp.nlp, plugin_options)
+    setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
     return solver, time.perf_counter() - start
 
 
