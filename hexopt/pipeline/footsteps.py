@@ -12,7 +12,15 @@ def _tqdm_bar(progress: bool) -> Any:
     """The footstep search's progress bar (one tick per phase searched)."""
     from tqdm import tqdm
 
-    return tqdm(desc="footsteps", unit="phase", disable=not progress, leave=False)
+    from hexopt.pipeline.progress import refresh_interval
+
+    return tqdm(
+        desc="footsteps",
+        unit="phase",
+        disable=not progress,
+        leave=False,
+        mininterval=refresh_interval(),
+    )
 
 
 def plan_problem_footsteps(

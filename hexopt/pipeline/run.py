@@ -26,6 +26,7 @@ from hexopt.io.atomic import write_json_atomic
 from hexopt.io.problem import GoalRegion, Problem
 from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
+from hexopt.pipeline.progress import elapsed_bar
 from hexopt.pipeline.report import (
     StageTime,
     count_steps,
@@ -87,6 +88,7 @@ class _Clock:
     total: int
     stages: list[StageTime] = field(default_factory=list)
     ticking: bool = False
+    show: Callable[[str], None] = lambda text: None  # status of the running stage's line
 
     @contextmanager
     def stage(self, name: str, *, tick: bool = False) -> Iterator[dict[str, str]]:
@@ -94,39 +96,16 @@ class _Clock:
         note: dict[str, str] = {"note": ""}
         self.echo(f"[{len(self.stages) + 1}/{self.total}] {name} ...")
         start = time.perf_counter()
-        with _elapsed_bar(name, enabled=tick and self.ticking):
-            yield note
+        with elapsed_bar(name, enabled=tick and self.ticking) as show:
+            self.show = show
+            try:
+                yield note
+            finally:
+                self.show = lambda text: None
         seconds = time.perf_counter() - start
         self.stages.append(StageTime(name, seconds, note["note"]))
         extra = f"  {note['note']}" if note["note"] else ""
         self.echo(f"      {name} done in {seconds:.2f} s{extra}")
-
-
-@contextmanager
-def _elapsed_bar(name: str, *, enabled: bool) -> Iterator[None]:
-    """A tqdm line that shows the elapsed time of a stage that reports no progress of its own."""
-    if not enabled:
-        yield
-        return
-    import threading
-
-    from tqdm import tqdm
-
-    bar = tqdm(desc=f"      {name}", bar_format="{desc}: {elapsed} elapsed", leave=False)
-    stop = threading.Event()
-
-    def refresh() -> None:
-        while not stop.wait(1.0):
-            bar.refresh()
-
-    thread = threading.Thread(target=refresh, daemon=True)
-    thread.start()
-    try:
-        yield
-    finally:
-        stop.set()
-        thread.join()
-        bar.close()
 
 
 # --- problem overrides and input checks --------------------------------------------------------
@@ -276,7 +255,14 @@ def run_problem(
     with clock.stage("trajectory NLP", tick=True) as note:
         from hexopt.trajopt.optimize import optimize_plan
 
-        result = optimize_plan(plan, terrain, robot, problem.trajopt)
+        limit = problem.trajopt.max_iter
+        result = optimize_plan(
+            plan,
+            terrain,
+            robot,
+            problem.trajopt,
+            on_iteration=lambda k: clock.show(f"iteration {k} (limit {limit})"),
+        )
         facts = solver_facts(result)
         converged = bool(getattr(result, "converged", False))
         note["note"] = (
