@@ -4,7 +4,7 @@ Each problem runs through ``hexopt plan`` as a user runs it, in a fresh interpre
 wall-time budget (``HEXOPT_E2E_TIMEOUT`` seconds, default 240); a run over budget fails like a
 run that did not converge. The summary of each run is appended to ``$HEXOPT_E2E_LOG`` when that
 variable names a file. These tests carry the ``problems`` marker (and ``slow``): CI runs them
-after the blocking suites and prints their results, see ``.ci/run``.
+after the slow suite, blocking, with a 600 s budget per problem, see ``.ci/run``.
 """
 
 from __future__ import annotations
