@@ -44,14 +44,13 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexopt footsteps``; returns the exit status (PlanningError exits 3 via the CLI)."""
     from dataclasses import replace
 
-    from tqdm import tqdm
-
     from hexopt.errors import PlanningError
     from hexopt.footsteps.plot import plot_failure, plot_plan
     from hexopt.io.atomic import ensure_output_dir
     from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
     from hexopt.pipeline import customise_problem
+    from hexopt.progress import progress_bar
     from hexopt.robot import load_robot
     from hexopt.terrain import save_terrain
     from hexopt.terrain.arguments import terrain_file_options
@@ -72,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     t1 = time.perf_counter()
     geom, gait, goal, start = _setup(problem, robot)
     try:
-        with tqdm(desc="footsteps", unit="phase", disable=args.quiet, leave=False) as bar:
+        with progress_bar(desc="footsteps", unit="phase", disable=args.quiet, leave=False) as bar:
             from hexopt.footsteps.planner import plan_footsteps
 
             plan = plan_footsteps(

@@ -146,7 +146,7 @@ def iter_bands(
     With ``workers`` > 1 the bands run on a thread pool (numpy and BLAS release the GIL) with
     BLAS limited to one thread per worker, so im2col, ``exp`` and GEMM all use every core.
     """
-    from tqdm.auto import tqdm
+    from hexopt.progress import progress_bar
 
     heights = heightmap.heights
     ny, nx = heights.shape
@@ -164,7 +164,9 @@ def iter_bands(
     starts = list(range(k, ny - k, ctx.rows_per_band))
     spans = [(r0, min(r0 + ctx.rows_per_band, ny - k)) for r0 in starts]
     show = ny * nx >= PROGRESS_CELLS if progress is None else progress
-    bar = tqdm(total=len(spans), desc="feature map", unit="band", disable=not show, leave=False)
+    bar = progress_bar(
+        total=len(spans), desc="feature map", unit="band", disable=not show, leave=False
+    )
     shape = (spec.size * spec.size + 3, ctx.rows_per_band * nx)
     workers = max(1, min(workers, len(spans)))
     with bar:

@@ -15,13 +15,13 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from tqdm import tqdm
 
 from hexopt.errors import ConfigError, InputFileError
 from hexopt.io.atomic import write_npz_atomic
 from hexopt.learning.model import FootholdModel, L1LogisticModel, oracle_model
 from hexopt.learning.model_io import load_default_model, load_model
 from hexopt.learning.oracle import OracleConfig
+from hexopt.progress import progress_bar
 from hexopt.terrain.heightmap import HeightMap
 
 INVALID_COST = 1.0
@@ -153,7 +153,9 @@ def _patch_costs(
     cols = np.flatnonzero(valid.any(axis=0))
     band = max(1, 20_000 // max(1, cols.size))
     starts = range(0, rows.size, band)
-    for start in tqdm(starts, desc=f"cost map ({model.name})", disable=not progress, unit="band"):
+    for start in progress_bar(
+        starts, desc=f"cost map ({model.name})", disable=not progress, unit="band"
+    ):
         band_rows = rows[start : start + band]
         iy, ix = np.meshgrid(band_rows, cols, indexing="ij")
         cells = np.stack([iy.ravel(), ix.ravel()], axis=1)

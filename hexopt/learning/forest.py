@@ -15,11 +15,11 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from hexopt.errors import ConfigError
 from hexopt.learning.datasets import PatchSet
 from hexopt.learning.model import FeatureSpec, ForestModel
+from hexopt.progress import progress_bar
 
 TASKS = ("classifier", "regressor")
 PROGRESS_TREES = 200  # forests of at least this many trees show a progress bar by default
@@ -115,7 +115,9 @@ def train_forest(
     x = train.patches.reshape(len(train), -1)
     estimator = make_estimator(task, config)
     show = config.n_trees >= PROGRESS_TREES if progress is None else progress
-    with tqdm(total=config.n_trees, desc=f"forest {task}", unit="tree", disable=not show) as bar:
+    with progress_bar(
+        total=config.n_trees, desc=f"forest {task}", unit="tree", disable=not show
+    ) as bar:
         while len(getattr(estimator, "estimators_", [])) < config.n_trees:
             grown = len(getattr(estimator, "estimators_", []))
             estimator.set_params(n_estimators=min(config.n_trees, grown + config.chunk))

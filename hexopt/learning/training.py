@@ -12,12 +12,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from hexopt.learning.datasets import PatchSet, sample_cells, template_patches, terrain_patches
 from hexopt.learning.l1_logistic import fit_l1_logistic
 from hexopt.learning.model import FeatureSpec, L1LogisticModel
 from hexopt.learning.oracle import OracleConfig
+from hexopt.progress import progress_bar
 
 DEFAULT_BANK = "115"
 DEFAULT_H = 50.0
@@ -88,7 +88,7 @@ def default_training_set(
 
     rng = np.random.default_rng(seed)
     data = template_patches(DEFAULT_BANK, 0.01, config)
-    for terrain, n in tqdm(
+    for terrain, n in progress_bar(
         (recipe or DEFAULT_RECIPE).items(), desc="sampling", disable=not progress
     ):
         seeded = "seed" in terrain_parameters(terrain)

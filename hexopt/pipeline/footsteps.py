@@ -10,17 +10,9 @@ from hexopt.io.problem import Problem
 
 def _tqdm_bar(progress: bool) -> Any:
     """The footstep search's progress bar (one tick per phase searched)."""
-    from tqdm import tqdm
+    from hexopt.progress import progress_bar
 
-    from hexopt.pipeline.progress import refresh_interval
-
-    return tqdm(
-        desc="footsteps",
-        unit="phase",
-        disable=not progress,
-        leave=False,
-        mininterval=refresh_interval(),
-    )
+    return progress_bar(desc="footsteps", unit="phase", disable=not progress, leave=False)
 
 
 def plan_problem_footsteps(

@@ -26,7 +26,6 @@ from hexopt.io.atomic import write_json_atomic
 from hexopt.io.problem import GoalRegion, Problem
 from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
-from hexopt.pipeline.progress import elapsed_bar
 from hexopt.pipeline.report import (
     StageTime,
     count_steps,
@@ -34,6 +33,7 @@ from hexopt.pipeline.report import (
     run_summary,
     solver_facts,
 )
+from hexopt.progress import elapsed_bar
 
 PICTURE_LEVELS = ("all", "static", "none")
 

@@ -11,10 +11,10 @@ import pinocchio as pin
 from matplotlib.animation import PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from numpy.typing import NDArray
-from tqdm import tqdm
 
 from hexopt.errors import ConfigError
 from hexopt.io.atomic import write_atomic
+from hexopt.progress import progress_bar
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.viz.data import TrajectoryData
 from hexopt.viz.skeleton import SkeletonModel
@@ -156,7 +156,7 @@ def render_animation(
 
         def write(tmp: Path) -> None:
             with writer.saving(fig, str(tmp), dpi):
-                frames = tqdm(
+                frames = progress_bar(
                     range(len(times)),
                     desc="animation",
                     unit="frame",

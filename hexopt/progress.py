@@ -1,10 +1,13 @@
-"""Progress display of the pipeline's stages (tqdm), quiet when stderr is not a terminal."""
+"""Progress bars (tqdm) that stay quiet in logs: redrawn every 30 s when stderr is no terminal."""
 
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
+from typing import Any, TypeVar
+
+T = TypeVar("T")
 
 
 def refresh_interval() -> float:
@@ -14,6 +17,17 @@ def refresh_interval() -> float:
     thousands of carriage-return updates.
     """
     return 1.0 if sys.stderr.isatty() else 30.0
+
+
+def progress_bar(iterable: Iterable[T] | None = None, **options: Any) -> Any:
+    """A tqdm bar redrawn at most every :func:`refresh_interval` seconds (unless told otherwise).
+
+    Takes tqdm's arguments (``total``, ``desc``, ``unit``, ``disable``, ``leave``, ...).
+    """
+    from tqdm import tqdm
+
+    options.setdefault("mininterval", refresh_interval())
+    return tqdm(iterable, **options)
 
 
 @contextmanager
@@ -28,12 +42,10 @@ def elapsed_bar(name: str, *, enabled: bool) -> Iterator[Callable[[str], None]]:
         return
     import threading
 
-    from tqdm import tqdm
-
     interval = refresh_interval()
     shown = f"      {name}"
     layout = "{desc}: {elapsed} elapsed{postfix}"
-    bar = tqdm(desc=shown, bar_format=layout, leave=False, mininterval=interval)
+    bar = progress_bar(desc=shown, bar_format=layout, leave=False, mininterval=interval)
     stop = threading.Event()
 
     def refresh() -> None:
