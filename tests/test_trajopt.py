@@ -176,3 +176,13 @@ def test_iteration_callback_counts_every_solver_iteration(robot, flat):
     result = optimize_plan(plan, flat, robot, FAST.with_(diagnose=False), on_iteration=seen.append)
     assert result.converged, result.summary()
     assert seen == list(range(result.iterations + 1))
+
+
+def test_solve_time_splits_into_nlp_functions_and_solver(walk):
+    """The report splits IPOPT's solve time into CasADi function evaluations and the rest."""
+    from hexopt.pipeline.report import _solve_split, solver_facts
+
+    facts = solver_facts(walk.result)
+    assert 0.0 < facts["function_time"] < facts["solve_time"]
+    assert facts["function_time"] + facts["solver_time"] == pytest.approx(facts["solve_time"])
+    assert "s NLP functions" in _solve_split(facts)

@@ -45,6 +45,13 @@ def solver_facts(result: Any) -> dict[str, Any]:
         value = getattr(result, name, None)
         if isinstance(value, (bool, int, float, str, np.generic)):
             facts[name] = value.item() if isinstance(value, np.generic) else value
+    stats = getattr(result, "stats", None) or {}
+    evaluations = [v for k, v in stats.items() if k.startswith("t_wall_nlp_")]
+    if evaluations and "solve_time" in facts:
+        # CasADi's wall time in the NLP's functions (f, g, gradient, Jacobian, Hessian); the rest
+        # of the solve is the solver's own work (for IPOPT: mostly the MUMPS factorisations)
+        facts["function_time"] = float(sum(evaluations))
+        facts["solver_time"] = max(0.0, facts["solve_time"] - facts["function_time"])
     return facts
 
 
@@ -130,6 +137,16 @@ def run_report(
     )
 
 
+def _solve_split(solver: dict[str, Any]) -> str:
+    """`` in 68.0 s (40.1 s NLP functions, 27.9 s solver)`` when the split is known, else ``""``."""
+    if "function_time" not in solver:
+        return ""
+    return (
+        f" in {solver['solve_time']:.1f} s ({solver['function_time']:.1f} s NLP functions, "
+        f"{solver['solver_time']:.1f} s solver)"
+    )
+
+
 def format_summary(result: PipelineResult) -> str:
     """Format the one-screen summary ``hexopt plan`` prints (route, plan, times, verdict)."""
     s = result.summary
@@ -140,7 +157,7 @@ def format_summary(result: PipelineResult) -> str:
         f"{s['goal'][1]:.2f}) m: {s['distance']:.2f} m, body moved {s['distance_travelled']:.2f} m",
         f"plan       {s['phases']} phases, {s['steps']} steps, {s['duration']:.2f} s of walking",
         f"solver     {solver.get('solver', '?')}: {solver.get('status', '?')}, "
-        f"{solver.get('iterations', '?')} iterations",
+        f"{solver.get('iterations', '?')} iterations{_solve_split(solver)}",
         "stages     " + ", ".join(f"{t.name} {t.seconds:.2f} s" for t in result.stages),
         f"total      {sum(t.seconds for t in result.stages):.2f} s",
     ]
