@@ -5,9 +5,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from typing import Any, TypeVar
-
-T = TypeVar("T")
+from typing import Any
 
 
 def refresh_interval() -> float:
@@ -19,7 +17,7 @@ def refresh_interval() -> float:
     return 1.0 if sys.stderr.isatty() else 30.0
 
 
-def progress_bar(iterable: Iterable[T] | None = None, **options: Any) -> Any:
+def progress_bar(iterable: Iterable[Any] | None = None, **options: Any) -> Any:
     """A tqdm bar redrawn at most every :func:`refresh_interval` seconds (unless told otherwise).
 
     Takes tqdm's arguments (``total``, ``desc``, ``unit``, ``disable``, ``leave``, ...).

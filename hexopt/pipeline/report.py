@@ -45,13 +45,10 @@ def solver_facts(result: Any) -> dict[str, Any]:
         value = getattr(result, name, None)
         if isinstance(value, (bool, int, float, str, np.generic)):
             facts[name] = value.item() if isinstance(value, np.generic) else value
-    stats = getattr(result, "stats", None) or {}
-    evaluations = [v for k, v in stats.items() if k.startswith("t_wall_nlp_")]
-    if evaluations and "solve_time" in facts:
-        # CasADi's wall time in the NLP's functions (f, g, gradient, Jacobian, Hessian); the rest
-        # of the solve is the solver's own work (for IPOPT: mostly the MUMPS factorisations)
-        facts["function_time"] = float(sum(evaluations))
-        facts["solver_time"] = max(0.0, facts["solve_time"] - facts["function_time"])
+    function_time = getattr(result, "function_time", None)
+    if function_time is not None and "solve_time" in facts:
+        facts["function_time"] = function_time
+        facts["solver_time"] = max(0.0, facts["solve_time"] - function_time)
     return facts
 
 

@@ -70,6 +70,16 @@ class TrajoptResult:
         return float(self.times.get("solve", float("nan")))
 
     @property
+    def function_time(self) -> float | None:
+        """Wall time of the solve spent in CasADi's NLP functions (f, g, derivatives) [s].
+
+        The rest of :attr:`solve_time` is the solver's own work (for IPOPT mostly the MUMPS
+        factorisations). ``None`` when the back-end reports no function timings.
+        """
+        timings = [v for k, v in self.stats.items() if k.startswith("t_wall_nlp_")]
+        return float(sum(timings)) if timings else None
+
+    @property
     def infeasible(self) -> bool:
         """Whether the elastic diagnosis found limits the plan cannot meet."""
         return self.diagnosis is not None and self.diagnosis.infeasible

@@ -30,32 +30,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--baseline",
         default="linear_solver_ordering=auto",
-        help="[trajopt] changes of the baseline, KEY=VALUE,... (linear_solver_ordering=auto)",
+        help="[trajopt] changes of the baseline, KEY=VALUE,... with Python literals as values "
+        "(linear_solver_ordering=auto)",
     )
     parser.add_argument(
         "--timeout", type=float, default=900.0, help="wall-time limit per solve [s] (900)"
     )
-
-
-def parse_changes(text: str) -> dict[str, Any]:
-    """``"a=1,b=x,c=true"`` -> ``{"a": 1, "b": "x", "c": True}`` (numbers and booleans parsed)."""
-    changes: dict[str, Any] = {}
-    for item in filter(None, (part.strip() for part in text.split(","))):
-        key, sep, raw = item.partition("=")
-        if not sep:
-            raise SystemExit(f"--baseline: {item!r} is not KEY=VALUE")
-        value: Any = raw
-        if raw.lower() in ("true", "false"):
-            value = raw.lower() == "true"
-        else:
-            for kind in (int, float):
-                try:
-                    value = kind(raw)
-                    break
-                except ValueError:
-                    continue
-        changes[key.strip()] = value
-    return changes
 
 
 def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
@@ -121,12 +101,19 @@ def _geometric_mean(values: list[float]) -> float | None:
 
 def run(args: argparse.Namespace) -> dict:
     """Run the benchmark; returns the figures per problem and the mean ratios."""
+    from hexopt.errors import ConfigError
     from hexopt.paths import problems_dir
+    from hexopt.terrain.arguments import parse_params
 
     names = [p.strip() for p in args.problems.split(",") if p.strip()] or [
         p.stem for p in sorted(problems_dir().glob("*.toml"))
     ]
-    baseline = parse_changes(args.baseline)
+    try:
+        baseline = parse_params([part for part in args.baseline.split(",") if part.strip()])
+    except ConfigError as error:
+        hint = "e.g. --baseline linear_solver_ordering=auto,max_iter=100"
+        message = "each item must be KEY=VALUE"
+        raise ConfigError("--baseline", args.baseline, message, hint=hint) from error
     rows, time_ratios, iteration_ratios = [], [], []
     for name in names:
         row: dict[str, Any] = {"problem": name}
