@@ -7,11 +7,13 @@ from scipy.spatial.transform import Rotation
 
 from hexopt.errors import PlanningError
 from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
+from hexopt.footsteps.crossings import exact_cost, random_crossing, trench
 from hexopt.footsteps.geometric_cost import geometric_cost
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.plan import FootstepPlan
 from hexopt.footsteps.planner import plan_footsteps
 from hexopt.footsteps.search import Goal, SearchFailure
+from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.walker import LegGeometry
 from hexopt.gait import GaitOptions, make_gait
 from hexopt.paths import problems_dir
@@ -103,6 +105,8 @@ def test_flat_ground_gives_a_regular_tripod(robot, geom):
         assert np.abs(moved[swing, 1]).max() < 1e-9
     assert min(steps) > 0 and max(steps) - min(steps) <= 0.031
     assert plan.meta["body_qp"]["refined"] == len(plan.phases)
+    # Nothing to step over: no step stretches beyond the stride (1 cm for the candidate grid).
+    assert plan.meta["longest_step"] <= plan.meta["stride"] + 0.01
 
 
 def test_every_foothold_on_a_stone(robot, geom):
@@ -286,3 +290,67 @@ def test_body_turns_towards_the_walking_direction(robot, geom):
     plan = plan_footsteps(hm, np.zeros(hm.shape), None, geom, gait, (0, 0, 0.6), goal, opts)
     check_plan(plan, robot, geom, hm, goal)
     assert plan.phases[-1].body.rpy[2] <= 0.6 - 0.1
+
+
+def fixed_stride(geom):
+    """Planner options of the search before adaptive steps: every step within the stride."""
+    stride = geom.default_stride()
+    return {"stride": stride, "max_stride": stride, "stretch_levels": 0}
+
+
+def swing_steps(plan):
+    """``[(p0, p1)]`` lift-off and touch-down of every swing step of the plan."""
+    out, before = [], plan.initial_footholds
+    for phase in plan.phases:
+        moved = np.flatnonzero(np.linalg.norm(phase.footholds - before, axis=1) > 0)
+        out += [(before[i], phase.footholds[i]) for i in moved]
+        before = phase.footholds
+    return out
+
+
+def test_stone_field_is_crossed_without_tuning_the_stride(robot, geom):
+    """On 9–10 cm stones with 22 % missing (exact cost map) the default options plan to the
+    goal with every foothold safe, taking some steps longer than the stride; the fixed-stride
+    search fails on the same field."""
+    crossing = random_crossing("stones", 0)
+    hm, goal = crossing.terrain, crossing.goal
+    plan = plan_on(robot, geom, hm, goal, cost=crossing.cost)
+    check_plan(plan, robot, geom, hm, goal)
+    feet = new_footholds(plan)
+    iy, ix = hm.cell_of(feet[:, 0], feet[:, 1])
+    assert (crossing.cost[iy, ix] == 0.0).all()
+    assert plan.meta["longest_step"] > plan.meta["stride"] + 0.02
+    with pytest.raises(PlanningError):
+        plan_on(robot, geom, hm, goal, cost=crossing.cost, **fixed_stride(geom))
+
+
+def test_trench_is_crossed_with_long_steps_only_over_it(robot, geom):
+    """Over a 12 cm trench (18 cm of unsafe ground with the 3 cm margins) every leg steps
+    across once; only steps that cross the trench are longer than the stride (+1 cm), and some
+    are; the fixed-stride search fails."""
+    hm, top = trench(gap_width=0.12, depth=0.25, start_x=0.6)
+    cost = exact_cost(hm, top, 0.03)
+    goal = Goal(1.4, 0.0, 0.1)
+    plan = plan_on(robot, geom, hm, goal, cost=cost)
+    check_plan(plan, robot, geom, hm, goal)
+    feet = new_footholds(plan)
+    assert not ((feet[:, 0] > 0.6 - 0.03) & (feet[:, 0] < 0.72 + 0.03)).any()
+    stride = plan.meta["stride"]
+    long = [(p0, p1) for p0, p1 in swing_steps(plan) if np.hypot(*(p1 - p0)[:2]) > stride + 0.01]
+    assert long and all(p0[0] < 0.6 and p1[0] > 0.72 for p0, p1 in long)
+    with pytest.raises(PlanningError):
+        plan_on(robot, geom, hm, goal, cost=cost, **fixed_stride(geom))
+
+
+def test_trench_wider_than_the_longest_step_is_reported(robot, geom):
+    """A trench whose unsafe band is wider than any leg's longest step stops the search with
+    the clear PlanningError (how far it got, why, a hint) before the trench, quickly."""
+    opts = PlannerOptions()
+    longest = StepLengths.build(geom.default_stride(), geom.reach_lengths(), 2).longest_step
+    hm, top = trench(gap_width=longest, depth=0.25, start_x=0.6)
+    with pytest.raises(PlanningError) as info:
+        plan_on(robot, geom, hm, Goal(1.5, 0.0, 0.1), cost=exact_cost(hm, top, 0.03))
+    failure = info.value.furthest
+    assert failure.furthest.feet[:, 0].max() < 0.6
+    assert failure.stats.nodes_expanded <= opts.max_expansions
+    assert "furthest state" in info.value.message and info.value.hint

@@ -1,23 +1,24 @@
 """One phase of the footstep search: from the states of a layer to their children.
 
-**Per phase** ``k`` (gait swing group ``G_k``): the body moves to a lattice pose (advances
-toward the goal, sideways offsets, a yaw step toward the goal heading; parallel to the plane
-of the feet, at the nominal height above it, lowered for a foot below it); the stance feet
-must stay reachable from the new pose; each swing leg takes its ``candidates_per_leg`` best
-reachable candidates (cost-map value + distance from its nominal foothold; within a stride of
-its old foothold; step height ≤ ``max_step_height``; the swing arc clears the terrain; the
-foot stays on its own side); every combination is checked for foot spacing ≥
-``min_foot_distance``, no crossing of neighbouring legs, and static stability: the centre of
-mass at the new pose is inside the support polygon of phase ``k``'s stance feet *and* of
-phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in a
-straight line inside phase ``k+1``'s polygon, which is convex, so the robot may freeze at any
-instant without tipping.
+**Per phase** ``k`` (gait swing group ``G_k``): the body moves to a lattice pose
+(:mod:`hexopt.footsteps.lattice`: advances toward the goal up to the stride level's, sideways
+offsets, a yaw step toward the goal heading; parallel to the plane of the feet, at the nominal
+height above it, lowered for a foot below it); the stance feet must stay reachable from the new
+pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map value +
+distance from its nominal foothold + stretch cost; within the leg's longest step of its old
+foothold, :mod:`hexopt.footsteps.step_length`; step height ≤ ``max_step_height``; the swing arc
+clears the terrain; the foot stays on its own side); every combination is checked for foot spacing ≥
+``min_foot_distance``, no crossing of neighbouring legs, and static stability: the centre of mass at
+the new pose is inside the support polygon of phase ``k``'s stance feet *and* of phase ``k+1``'s
+(with the new footholds) by ``stability_margin`` — the body moves in a straight line inside phase
+``k+1``'s polygon, which is convex, so the robot may freeze at any instant without tipping.
 
 **Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
 ``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
-· max(0, 2m − margin)/m + ``w_turn`` · |Δyaw| + ``w_lateral`` · |sideways offset| / largest
-advance + ``w_heading`` · |yaw − heading to the goal|; the ranking adds ``w_phase`` × the
-phases still needed at full stride.
+· max(0, 2m − margin)/m + ``w_turn`` · |Δyaw| + ``w_lateral`` · |sideways offset| / nominal
+advance + ``w_heading`` · |yaw − heading to the goal| + ``w_stretch`` · (Σ step lengths
+beyond the stride / stride + advance beyond nominal / nominal advance); the ranking adds
+``w_phase`` × the phases still needed at the nominal stride.
 """
 
 from __future__ import annotations
@@ -31,8 +32,10 @@ from numpy.typing import NDArray
 from hexopt.errors import PlanningError
 from hexopt.footsteps.candidates import FootholdCandidates
 from hexopt.footsteps.frames import planar_rotations, pose_rotations, wrap_angle
+from hexopt.footsteps.lattice import Lattice, body_lattice
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.state import REASONS, Goal, SearchNode, SearchStats
+from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.support import stability_margins
 from hexopt.footsteps.swing import SwingClearance
 from hexopt.footsteps.walker import REACH_HALF_EXTENT, LegGeometry
@@ -78,14 +81,19 @@ class Expansion:
         self.terrain, self.cost, self.valid = terrain, cost, valid
         self.cands, self.geom, self.gait, self.opt = candidates, geom, gait, options
         self.stride = options.stride if options.stride is not None else geom.default_stride()
-        self.dmax = self.stride / gait.n_phases
+        self.steps = StepLengths.build(
+            self.stride, geom.reach_lengths(), gait.n_phases, options.max_stride,
+            options.stretch_levels,
+        )  # fmt: skip
+        self.dmax = self.steps.advance
         n = geom.n_legs
         self.legs = np.arange(n)
         self.front = np.array([a for a, _ in geom.neighbours], dtype=np.int64)
         self.back = np.array([b for _, b in geom.neighbours], dtype=np.int64)
         self.iu = np.triu_indices(n, 1)
         self.window = max(REACH_HALF_EXTENT[0], REACH_HALF_EXTENT[1]) + 0.01
-        self.swing = SwingClearance(terrain, self.stride, gait.step_height, options.swing_clearance)
+        longest = self.steps.longest_step
+        self.swing = SwingClearance(terrain, longest, gait.step_height, options.swing_clearance)
 
     # --- geometry helpers ----------------------------------------------------------------------
 
@@ -113,18 +121,19 @@ class Expansion:
         return body[:, :2] + (R @ local[..., None])[:, :2, 0]
 
     def _windows(
-        self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64]
+        self, old_xy: NDArray[np.float64], nominal_xy: NDArray[np.float64], limits: NDArray
     ) -> NDArray[np.int64]:
-        """Per swing leg, candidates within a stride of its foot and near its nominal foothold.
+        """Per swing leg, candidates within its step limit of its foot and near its nominal one.
 
         Args:
             old_xy: ``[B, L, 2]`` the swing feet before the step, per pose.
             nominal_xy: ``[B, L, 2]`` their nominal footholds at each pose.
+            limits: ``[L]`` longest step of each swing leg [m].
 
         Returns:
             ``[L, C]`` candidate indices, padded with -1.
         """
-        r = self.stride
+        r = np.asarray(limits)[:, None]
         lo = np.maximum(old_xy.min(axis=0) - r, nominal_xy.min(axis=0) - self.window)
         hi = np.minimum(old_xy.max(axis=0) + r, nominal_xy.max(axis=0) + self.window)
         found = [self.cands.window(a[0], b[0], a[1], b[1]) for a, b in zip(lo, hi)]
@@ -181,45 +190,26 @@ class Expansion:
 
     # --- expansion -----------------------------------------------------------------------------
 
-    def _body_lattice(
-        self, node: SearchNode, goal: Goal
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return candidate body poses ``[B, 6]`` after the next phase, and sideways offsets.
-
-        Poses are ``(x, y, z, yaw, roll, pitch)``; height and tilt are filled in later
-        (:meth:`_attitude`); the offsets ``[B]`` are in units of the largest advance.
-        """
-        pos, yaw = node.body[:2], float(node.body[3])
-        to_goal = np.array([goal.x, goal.y]) - pos
-        dist = float(np.linalg.norm(to_goal))
-        u = to_goal / dist if dist > 1e-9 else np.array([np.cos(yaw), np.sin(yaw)])
-        v = np.array([-u[1], u[0]])
-        reach = min(self.dmax, dist)
-        advances = sorted({round(a * reach, 6) for a in self.opt.advance_fractions})
-        laterals = sorted({round(o * self.dmax, 6) for o in self.opt.lateral_offsets})
-        heading = float(np.arctan2(u[1], u[0]))
-        if goal.yaw is not None and dist < self.stride:
-            heading = goal.yaw
-        dyaw = float(np.clip(wrap_angle(heading - yaw), -self.opt.max_turn, self.opt.max_turn))
-        yaws = [yaw] if abs(dyaw) < 1e-3 else [yaw, yaw + dyaw]
-        grid = np.meshgrid(advances, laterals, yaws, indexing="ij")
-        A, Lt, Y = (g.ravel() for g in grid)
-        moves = (A > 0) | (Lt != 0) | (Y != yaw)
-        A, Lt, Y = A[moves], Lt[moves], Y[moves]
-        zero = np.zeros(len(A))
-        body = np.column_stack(
-            [pos[0] + A * u[0] + Lt * v[0], pos[1] + A * u[1] + Lt * v[1], zero, Y, zero, zero]
-        )
-        return body, np.abs(Lt) / self.dmax
+    def _lattice(self, node: SearchNode, goal: Goal, stride: float, detour: bool) -> Lattice:
+        return body_lattice(node.body, goal, None, self.opt, self.steps, stride, detour)
 
     def expand(
-        self, beam: list[SearchNode], goal: Goal, stats: SearchStats, limit: int
+        self,
+        beam: list[SearchNode],
+        goal: Goal,
+        stats: SearchStats,
+        limit: int,
+        stride: float | None = None,
+        detour: bool = False,
     ) -> list[SearchNode]:
         """Children of the nodes of ``beam`` (all at the same phase), best first.
 
         All poses of all nodes are evaluated in one vectorised pass; at most ``limit`` children
         (the lowest ranking values) are returned, duplicates included (see :meth:`_layer`).
+        ``stride`` is the stride level [m] (default nominal); ``detour`` adds the lattice's
+        turns and sideways steps around an obstacle.
         """
+        stride = self.stride if stride is None else stride
         opt, geom, gait = self.opt, self.geom, self.gait
         stats.nodes_expanded += len(beam)
         phase = beam[0].phase
@@ -228,14 +218,17 @@ class Expansion:
         S = np.flatnonzero(swing)
         T = np.flatnonzero(~swing)
         if len(S) == 0:
-            children = [c for n in beam for c in self._all_stance_children(n, goal, stats)]
+            children = [
+                c for n in beam for c in self._all_stance_children(n, goal, stats, stride, detour)
+            ]
             return sorted(children, key=lambda c: c.f)[:limit]
-        lattices = [self._body_lattice(node, goal) for node in beam]
-        parent = np.concatenate([np.full(len(b), k) for k, (b, _) in enumerate(lattices)])
+        lattices = [self._lattice(node, goal, stride, detour) for node in beam]
+        parent = np.concatenate([np.full(len(lat), k) for k, lat in enumerate(lattices)])
         if len(parent) == 0:
             return []
-        body = np.concatenate([b for b, _ in lattices])
-        lateral = np.concatenate([lat for _, lat in lattices])
+        body = np.concatenate([lat.body for lat in lattices])
+        lateral = np.concatenate([lat.lateral for lat in lattices])
+        stretch = self.steps.advance_cost(np.concatenate([lat.advance for lat in lattices]))
         for k, node in enumerate(beam):
             rows = parent == k
             sub = body[rows]
@@ -253,7 +246,8 @@ class Expansion:
         stats.last_layer[REASONS[0]] += int((~stance_ok).sum())
         # Candidate footholds of each swing leg at each pose.
         old = feet0[:, S]  # [B, L, 3]
-        idx = self._windows(old[..., :2], nominal_xy)  # [L, C]
+        limits = self.steps.longest[S]  # [L]
+        idx = self._windows(old[..., :2], nominal_xy, limits)  # [L, C]
         if idx.shape[1] == 0 or not stance_ok.any():
             stats.last_layer[REASONS[1]] += int(stance_ok.sum())
             return []
@@ -264,7 +258,7 @@ class Expansion:
         ok &= np.abs(pts[None, ..., 2] - old[:, :, None, 2]) <= opt.max_step_height
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
         step += (pts[None, ..., 1] - old[:, :, None, 1]) ** 2
-        ok &= step <= self.stride**2
+        ok &= step <= limits[None, :, None] ** 2
         # The swing arc depends on the old and new footholds only: once per beam node.
         lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
         clear = self.swing.clears(lifts, np.broadcast_to(pts, (len(beam), *pts.shape)))
@@ -274,6 +268,7 @@ class Expansion:
         dev = (local[..., 0] - nom[None, :, None, 0]) ** 2
         dev += (local[..., 1] - nom[None, :, None, 1]) ** 2
         score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
+        score += opt.w_stretch * self.steps.step_cost(np.sqrt(step))
         score = np.where(ok, score, np.inf)
         top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
         K = top.shape[2]
@@ -330,6 +325,7 @@ class Expansion:
             + opt.w_turn
             * np.abs(wrap_angle(body[kb, 3] - np.array([n.body[3] for n in beam])[parent[kb]]))
             + opt.w_lateral * lateral[kb]
+            + opt.w_stretch * stretch[kb]
             + opt.w_heading * self._misalignment(body[kb], dist, goal)
         )
         f = g + self._heuristic(dist, goal)
@@ -368,12 +364,14 @@ class Expansion:
         return top, np.take_along_axis(score, top, axis=2)
 
     def _all_stance_children(
-        self, node: SearchNode, goal: Goal, stats: SearchStats
+        self, node: SearchNode, goal: Goal, stats: SearchStats, stride: float, detour: bool
     ) -> list[SearchNode]:
         """Children of a phase with every foot down: only the body moves."""
-        body, lateral = self._body_lattice(node, goal)
-        if len(body) == 0:
+        lattice = self._lattice(node, goal, stride, detour)
+        if len(lattice) == 0:
             return []
+        body, lateral = lattice.body, lattice.lateral
+        stretch = self.steps.advance_cost(lattice.advance)
         self._attitude(body, node.feet)
         local = self._local(np.broadcast_to(node.feet, (len(body), *node.feet.shape)), body)
         ok = self.geom.reach.contains(self.legs[None], local).all(axis=1)
@@ -389,6 +387,7 @@ class Expansion:
         keep = np.flatnonzero(ok & stable)
         dist = np.hypot(goal.x - body[keep, 0], goal.y - body[keep, 1])
         g = node.g + self.opt.w_phase + self.opt.w_lateral * lateral[keep]
+        g = g + self.opt.w_stretch * stretch[keep]
         g = g + self.opt.w_turn * np.abs(wrap_angle(body[keep, 3] - node.body[3]))
         g = g + self.opt.w_heading * self._misalignment(body[keep], dist, goal)
         f = g + self._heuristic(dist, goal)

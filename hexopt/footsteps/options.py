@@ -23,9 +23,16 @@ class PlannerOptions:
         max_expansions: Give up after expanding this many nodes in all.
         max_backtracks: Give up after backing up from this many dead ends.
         reserve: Children kept per layer for backtracking, in units of ``beam_width``.
-        stride: Longest horizontal foot displacement of one step [m]; ``None`` takes 80 % of
-            the reachable region's length along x. The body advances at most
-            ``stride / n_phases`` per phase.
+        stride: Nominal horizontal foot displacement of one step [m], the longest step
+            taken where footholds allow; ``None`` takes the robot's default
+            (:meth:`LegGeometry.default_stride`). The body advances up to
+            ``stride / n_phases`` per phase at this stride.
+        max_stride: Cap [m] on the longest step the search stretches to where no foothold
+            lies within ``stride`` (gaps, missing stones); ``None``: each leg's own reach
+            (80 % of its reachable length along x, see :mod:`hexopt.footsteps.step_length`).
+        stretch_levels: Step-length levels tried between ``stride`` and the longest step,
+            one after the other, only when the shorter ones leave no way forward (0: never
+            stretch).
         advance_fractions: Body advances per phase tried, as fractions of the largest one.
         lateral_offsets: Sideways body offsets per phase tried, as fractions of the largest
             advance.
@@ -49,6 +56,9 @@ class PlannerOptions:
         w_nominal: Weight of the squared distance of a new foothold from the leg's nominal
             foothold, per (stride/2)².
         w_phase: Cost of one phase (effort: fewer, longer steps are cheaper).
+        w_stretch: Weight of each step's length beyond ``stride``, per ``stride``, and of each
+            body advance beyond the nominal one, per nominal advance (keep it above
+            ``w_phase`` so nominal steps stay preferred wherever they work).
         w_turn: Weight of a yaw change [1/rad].
         w_lateral: Weight of a sideways body step, per largest advance.
         w_heading: Weight of facing away from the goal [1/rad] (the body turns to walk
@@ -65,6 +75,8 @@ class PlannerOptions:
     max_backtracks: int = 16
     reserve: int = 2
     stride: float | None = None
+    max_stride: float | None = None
+    stretch_levels: int = 3
     advance_fractions: tuple[float, ...] = (1.0, 0.6, 0.3)
     lateral_offsets: tuple[float, ...] = (0.0, -0.5, 0.5)
     max_turn: float = 0.15
@@ -82,6 +94,7 @@ class PlannerOptions:
     w_stability: float = 1.0
     w_nominal: float = 0.5
     w_phase: float = 1.0
+    w_stretch: float = 2.0
     w_turn: float = 1.0
     w_lateral: float = 0.5
     w_heading: float = 2.0
@@ -97,10 +110,11 @@ class PlannerOptions:
         positive = ["nms_radius", "stability_margin", "reach_resolution", "max_step_height"]
         nonneg = ["max_turn", "edge_margin", "min_foot_distance", "w_foothold", "w_stability"]
         nonneg += ["swing_clearance", "map_margin"]
-        nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral", "w_heading"]
-        for name in positive + nonneg + ["stride", "body_height"]:
+        nonneg += ["w_nominal", "w_phase", "w_turn", "w_lateral", "w_heading", "w_stretch"]
+        optional = ("stride", "max_stride", "body_height")
+        for name in positive + nonneg + list(optional):
             value = getattr(self, name)
-            if value is None and name in ("stride", "body_height"):
+            if value is None and name in optional:
                 continue
             if not _number(value):
                 raise ConfigError(f"planner.{name}", value, "must be a finite number")
@@ -120,8 +134,10 @@ class PlannerOptions:
             raise ConfigError(
                 "planner.advance_fractions", self.advance_fractions, "must lie in [0, 1]"
             )
-        if isinstance(self.reserve, bool) or not isinstance(self.reserve, int) or self.reserve < 0:
-            raise ConfigError("planner.reserve", self.reserve, "must be an integer >= 0")
+        for name in ("reserve", "stretch_levels"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ConfigError(f"planner.{name}", value, "must be an integer >= 0")
         if not isinstance(self.refine_body, bool):
             raise ConfigError("planner.refine_body", self.refine_body, "must be true or false")
 

@@ -67,6 +67,8 @@ def plan_footsteps(
     plan = plan_from_search(result, geom, gait, opt, robot or geom.robot, terrain_file)
     t3 = time.perf_counter()
     plan.meta.update(
+        longest_steps=[round(float(v), 4) for v in search.steps.longest],
+        stride_levels=[round(v, 4) for v in search.steps.levels],
         candidates=len(cands),
         time_candidates=t1 - t0,
         time_search=t2 - t1,
@@ -110,12 +112,15 @@ def plan_from_search(
         )
     start = path[0]
     stats = result.stats
+    steps = _step_lengths(start.feet, phases)
     meta = {
         "algorithm": "beam search over body-pose lattice x foothold combinations",
         "beam_width": opt.beam_width,
         "gait": gait.name,
         "n_phases": len(phases),
         "stride": result.stride,
+        "longest_step": float(steps.max()) if len(steps) else 0.0,
+        "steps_beyond_stride": int((steps > result.stride + 1e-6).sum()),
         "nodes_expanded": stats.nodes_expanded,
         "children_generated": stats.children_generated,
         "backtracks": stats.backtracks,
@@ -140,6 +145,16 @@ def plan_from_search(
         mu=geom.mu,
         meta=meta,
     )
+
+
+def _step_lengths(initial: np.ndarray, phases: list[Phase]) -> np.ndarray:
+    """Horizontal length [m] of every swing step of the phases, in order."""
+    lengths, before = [], initial
+    for phase in phases:
+        moved = np.linalg.norm(phase.footholds[:, :2] - before[:, :2], axis=1)
+        lengths += moved[moved > 0].tolist()
+        before = phase.footholds
+    return np.array(lengths)
 
 
 def _pose(

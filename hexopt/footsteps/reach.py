@@ -104,6 +104,23 @@ class ReachMap:
             y0 + r * (iy.max() + 1),
         )
 
+    def x_length(self, leg: int, point: ArrayLike) -> float:
+        """Reachable length [m] of the base-frame x line through ``point`` [m] (one leg).
+
+        The length of the run of reachable voxels along x that contains ``point``'s voxel
+        (0 if that voxel is unreachable or off the grid).
+        """
+        p = np.asarray(point, dtype=float)
+        iz, iy, ix = np.floor((p[::-1] - self.origin[leg, ::-1]) / self.resolution).astype(int)
+        nz, ny, nx = self.shape
+        if not (0 <= iz < nz and 0 <= iy < ny and 0 <= ix < nx) or not self.masks[leg, iz, iy, ix]:
+            return 0.0
+        row = self.masks[leg, iz, iy]
+        blocked = np.flatnonzero(~row)
+        lo = blocked[blocked < ix].max() + 1 if (blocked < ix).any() else 0
+        hi = blocked[blocked > ix].min() if (blocked > ix).any() else nx
+        return float((hi - lo) * self.resolution)
+
     @staticmethod
     def from_ik(
         leg_names: tuple[str, ...],

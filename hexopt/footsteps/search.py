@@ -43,6 +43,10 @@ from hexopt.footsteps.state import (
 )
 from hexopt.footsteps.support import stability_margins
 
+#: Least distance [m] a child must get closer to the goal than the beam's best to count as
+#: progress (below it the next stride level is tried).
+PROGRESS = 0.005
+
 __all__ = [
     "REASONS",
     "FootstepSearch",
@@ -215,25 +219,39 @@ class FootstepSearch(Expansion):
     ) -> list[SearchNode]:
         """Expand every node of the beam; return the new distinct children, best first.
 
+        The beam is expanded at the nominal stride, then at each longer stride level (with the
+        lattice's detour turns) until some child gets closer to the goal than the beam's
+        best; after such a stretch, children that get closer come first and the rest (kept
+        for backtracking) after.
         Children equal (to 5 mm, 0.01 rad) to a state generated before are dropped, so
         backtracking never explores a state twice.
         """
         stats.last_layer = dict.fromkeys(REASONS, 0)
         wanted = self.opt.beam_width * (1 + self.opt.reserve)
         children: dict[tuple[Any, ...], SearchNode] = {}
-        for child in self.expand(beam, goal, stats, limit=4 * wanted):  # best first
-            key = (
-                *np.round(child.body[[0, 1]] / 0.005).astype(int),
-                int(np.round(child.body[3] / 0.01)),
-                *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
-            )
-            if key in seen or key in children:
-                continue
-            children[key] = child
-            if len(children) >= wanted:
+        closest = min(n.dist for n in beam) - PROGRESS
+        stretched = False
+        for level, stride in enumerate(self.steps.levels):
+            stretched = level > 0
+            found = 0
+            for child in self.expand(beam, goal, stats, 4 * wanted, stride, level > 0):
+                key = (
+                    *np.round(child.body[[0, 1]] / 0.005).astype(int),
+                    int(np.round(child.body[3] / 0.01)),
+                    *np.round(child.feet[:, :2].ravel() / 0.005).astype(int),
+                )
+                if key in seen or key in children:
+                    continue
+                children[key] = child
+                found += 1
+                if found >= wanted:
+                    break
+            if any(c.dist < closest for c in children.values()):
                 break
-        seen.update(children)
         for reason, count in stats.last_layer.items():
             stats.rejections[reason] += count
         stats.layers += 1
-        return sorted(children.values(), key=lambda c: c.f)
+        first = (lambda c: c.dist >= closest) if stretched else (lambda c: False)
+        kept = sorted(children.items(), key=lambda kc: (first(kc[1]), kc[1].f))[:wanted]
+        seen.update(k for k, _ in kept)
+        return [c for _, c in kept]

@@ -74,6 +74,15 @@ class LegGeometry:
         """Number of legs."""
         return len(self.leg_names)
 
+    def reach_lengths(self) -> NDArray[np.float64]:
+        """``[n_legs]`` reachable length [m] of each leg along x through its nominal foot.
+
+        The run of reachable voxels on the base-frame x line through the nominal foothold: the
+        longest straight forward step the leg's reach map allows at the nominal height.
+        """
+        feet = self.nominal_feet
+        return np.array([self.reach.x_length(k, feet[k]) for k in range(self.n_legs)])
+
     def default_stride(self) -> float:
         """Longest default step [m]: 65 % of the closest neighbouring-feet spacing along x.
 
