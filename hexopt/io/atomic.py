@@ -34,6 +34,26 @@ def ensure_output_dir(path: str | Path) -> Path:
     return folder
 
 
+def check_output_dir(path: str | Path) -> Path:
+    """Check, creating nothing, that the folder ``path`` exists and is writable or can be made.
+
+    The nearest existing ancestor must be a writable folder. Used before long work, so that a
+    run that fails (or is interrupted) leaves no new empty folders behind.
+
+    Raises:
+        OutputError: ``path`` is a file, or neither it nor an ancestor can be written.
+    """
+    folder = Path(path)
+    probe = folder.absolute()
+    while not probe.exists() and probe.parent != probe:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise OutputError(probe, "exists and is not a folder", hint="choose another output folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise OutputError(probe, "folder is not writable", hint="choose another output folder")
+    return folder
+
+
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path next to ``path``; rename it onto ``path`` if the block succeeds.

@@ -14,7 +14,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from hexopt.errors import OutputError
-from hexopt.io.atomic import ensure_output_dir
+from hexopt.io.atomic import check_output_dir, ensure_output_dir
 
 #: Every file ``hexopt plan`` may write; stale ones from an earlier run are removed.
 OUTPUT_FILES = (
@@ -35,7 +35,7 @@ OUTPUT_FILES = (
 
 
 def prepare_output(out_dir: str | Path) -> Path:
-    """Check, before any work, that ``out_dir`` can be created and written.
+    """Check, before any work and creating nothing, that ``out_dir`` can be created and written.
 
     Raises:
         OutputError: the folder (or its parent) cannot be created or is not writable, or the
@@ -45,8 +45,7 @@ def prepare_output(out_dir: str | Path) -> Path:
     folder = Path(out_dir)
     if folder.exists() and not folder.is_dir():
         raise OutputError(folder, "exists and is not a folder", hint="choose another --out")
-    parent = folder.parent if str(folder.parent) else Path(".")
-    ensure_output_dir(parent)
+    check_output_dir(folder)  # creates nothing: a failed run leaves no new folders
     if folder.is_dir() and not os.access(folder, os.W_OK):
         raise OutputError(folder, "output folder is not writable", hint="choose another --out")
     return folder
@@ -55,7 +54,7 @@ def prepare_output(out_dir: str | Path) -> Path:
 @contextmanager
 def staging_dir(out_dir: Path) -> Iterator[Path]:
     """Yield a temporary folder next to ``out_dir``; it is deleted unless published."""
-    parent = out_dir.parent if str(out_dir.parent) else Path(".")
+    parent = ensure_output_dir(out_dir.parent if str(out_dir.parent) else Path("."))
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=parent))
     except OSError as exc:

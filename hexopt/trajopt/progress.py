@@ -2,7 +2,8 @@
 
 :func:`iteration_callback` wraps a plain ``on_iteration(k)`` function into the
 :class:`casadi.Callback` that ``nlpsol`` calls after every iteration of IPOPT (and sqpmethod),
-so that a progress bar can count iterations instead of showing only the elapsed time.
+so that a progress bar can count iterations instead of showing only the elapsed time. It also
+stops the solver after the iteration in which Ctrl-C was pressed (see :mod:`hexopt.interrupt`).
 """
 
 from __future__ import annotations
@@ -10,6 +11,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import casadi as ca
+
+from hexopt.interrupt import interrupt_requested
 
 
 class _IterationCallback(ca.Callback):
@@ -41,7 +44,7 @@ class _IterationCallback(ca.Callback):
     def eval(self, arg: Sequence[ca.DM]) -> list:
         self._on_iteration(self.calls)  # the first call is iteration 0, the initial point
         self.calls += 1
-        return [0]
+        return [1 if interrupt_requested() else 0]  # non-zero: the solver stops (Ctrl-C)
 
 
 def iteration_callback(nx: int, ng: int, on_iteration: Callable[[int], None]) -> ca.Callback:

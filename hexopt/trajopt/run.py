@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from hexopt.footsteps.plan import FootstepPlan
-from hexopt.io.atomic import ensure_output_dir, write_json_atomic
+from hexopt.io.atomic import check_output_dir, ensure_output_dir, write_json_atomic
 from hexopt.io.trajectory_file import write_trajectory
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.optimize import TrajoptResult, optimize_plan
@@ -74,8 +74,9 @@ def optimize_to_files(
         OutputError: ``out_dir`` cannot be written.
 
     """
-    folder = ensure_output_dir(out_dir)
+    check_output_dir(out_dir)  # before the solve, creating nothing (Ctrl-C leaves no folder)
     result = optimize_plan(plan, terrain, robot, options, twin=twin)
+    folder = ensure_output_dir(out_dir)
     staged = write_trajectory(folder / ".trajectory.unverified.npz", result.trajectory)
     try:
         start = time.perf_counter()

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import SolverNotFoundError
+from hexopt.interrupt import deferred_interrupt
 from hexopt.trajopt.options import MUMPS_ORDERINGS, SOLVERS, TrajoptOptions
 from hexopt.trajopt.progress import iteration_callback
 from hexopt.trajopt.transcription import WalkingNLP
@@ -152,8 +153,8 @@ def make_solver(
             available_solvers(),
         )
     callback = None
-    if on_iteration is not None and plugin != "fatrop":
-        callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration)
+    if plugin != "fatrop":  # also without on_iteration: the callback is how Ctrl-C stops a solve
+        callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration or _no_progress)
         plugin_options = plugin_options | {"iteration_callback": callback}
     start = time.perf_counter()
     solver = ca.nlpsol("walking_nlp", plugin, nlp.nlp, plugin_options)
@@ -161,13 +162,24 @@ def make_solver(
     return solver, time.perf_counter() - start
 
 
+def _no_progress(iteration: int) -> None:
+    """An ``on_iteration`` that shows nothing."""
+
+
 def run_solver(
     solver: ca.Function, nlp: WalkingNLP, options: TrajoptOptions, setup_time: float = 0.0
 ) -> SolverOutput:
-    """Solve ``nlp`` from its initial guess with a solver made by :func:`make_solver`."""
+    """Solve ``nlp`` from its initial guess with a solver made by :func:`make_solver`.
+
+    Raises:
+        KeyboardInterrupt: Ctrl-C was pressed during the solve; the solver stopped after its
+            current iteration (:mod:`hexopt.interrupt`) and nothing of the run is returned.
+
+    """
     start = time.perf_counter()
     try:
-        sol = solver(x0=nlp.w0, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
+        with deferred_interrupt():
+            sol = solver(x0=nlp.w0, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
         w = np.asarray(sol["x"]).ravel()
         objective = float(sol["f"])
     except RuntimeError as error:  # a back-end that throws instead of returning a status
