@@ -1,0 +1,91 @@
+"""Ctrl-C: the first SIGINT stops the NLP solver after its iteration; nothing is written."""
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from hexopt.interrupt import deferred_interrupt, interrupt_requested
+from hexopt.paths import problems_dir
+
+
+def test_first_sigint_is_deferred_to_the_end_of_the_block():
+    """Inside the block the first SIGINT only raises the flag; leaving the block raises."""
+    reached_end = False
+    with pytest.raises(KeyboardInterrupt):
+        with deferred_interrupt():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)  # let the handler run
+            assert interrupt_requested()
+            reached_end = True
+    assert reached_end
+    assert not interrupt_requested()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_second_sigint_raises_at_once():
+    """A second SIGINT inside the block raises KeyboardInterrupt immediately."""
+    after_second = False
+    with pytest.raises(KeyboardInterrupt):
+        with deferred_interrupt():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            after_second = True
+    assert not after_second
+
+
+def test_block_without_sigint_runs_normally():
+    """No signal: the block's value and exceptions pass through unchanged."""
+    with deferred_interrupt():
+        value = 1
+    assert value == 1
+    with pytest.raises(ValueError):
+        with deferred_interrupt():
+            raise ValueError("not an interrupt")
+
+
+def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
+    """A real SIGINT while IPOPT iterates inside a real ``hexopt plan``: exit 130 within 5 s
+    of the signal, "interrupted" on stderr, no diagnosis or pictures, no output folder."""
+    out = tmp_path / "new" / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "hexopt", "plan", str(problems_dir() / "flat.toml")]
+        + ["--goal", "0.4", "0", "--out", str(out), "--pictures", "none"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    seen = bytearray()
+
+    def read() -> None:
+        assert process.stderr is not None
+        while chunk := process.stderr.read1(4096):
+            seen.extend(chunk)
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    deadline = time.monotonic() + 240
+    while not re.search(rb"iteration [1-9]\d* ", seen):  # IPOPT is iterating (NLP progress)
+        assert process.poll() is None, seen.decode(errors="replace")
+        assert time.monotonic() < deadline, "the NLP never started iterating"
+        time.sleep(0.1)
+    process.send_signal(signal.SIGINT)
+    try:
+        code = process.wait(timeout=5.0)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    reader.join(timeout=5)
+    text = seen.decode(errors="replace")
+    assert code == 130, text
+    assert "interrupted" in text
+    assert "verification" not in text and "diagnosis" not in text
+    assert "Traceback" not in text
+    assert not out.exists() and not out.parent.exists()
+    assert not [p for p in tmp_path.iterdir()], list(tmp_path.iterdir())
