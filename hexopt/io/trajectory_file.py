@@ -11,12 +11,15 @@ Arrays (``N`` knots, ``nf`` feet; the dense copy has the same names prefixed ``d
 ``terrain_resolution``, ``terrain_origin [2]``, ``mu``, ``integration`` (the rule between
 knots, in words), the constraint settings the verifier needs (``min_normal_force``,
 ``clearance``, ``clearance_ramp``, ``tau_scale``, ``velocity_scale``) and the solver statistics
-(``solver_*``).
+(``solver_*``) and ``provenance`` (content hashes of the robot description and the problem
+file; see :mod:`hexopt.verify.physics`). The settings and ``mu`` are the file's claims: the
+verifier compares them with the robot's and the problem's values and never trusts them alone.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -24,7 +27,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexopt.errors import InputFileError
+from hexopt.errors import HexoptError, InputFileError
+from hexopt.io.arrays import read_npz
 from hexopt.io.atomic import write_npz_atomic
 from hexopt.terrain.heightmap import HeightMap
 
@@ -35,6 +39,7 @@ INTEGRATION_RULE = (
     "(SE(3) exponential for the free-flyer)"
 )
 
+_REMAKE = "the file is damaged or was not written by hexopt: make it again with hexopt optimize"
 _GRID = ("t", "q", "v", "a", "tau", "forces", "contact", "feet", "com", "footholds")
 
 
@@ -84,6 +89,9 @@ class Trajectory:
         settings: Constraint settings the verifier needs (``min_normal_force`` [N],
             ``clearance`` [m], ``clearance_ramp``, ``tau_scale``, ``velocity_scale``).
         solver: Solver statistics (name, status, converged, iterations, times [s], objective).
+        provenance: What ties the file to its inputs: ``robot_sha256`` (content hash of the
+            robot description), ``problem`` (the problem file's path) and ``problem_sha256``.
+            The verifier trusts only what it can check against these hashes.
 
     """
 
@@ -98,6 +106,7 @@ class Trajectory:
     integration: str = INTEGRATION_RULE
     settings: dict[str, Any] = field(default_factory=dict)
     solver: dict[str, Any] = field(default_factory=dict)
+    provenance: dict[str, str] = field(default_factory=dict)
 
     def with_knots(self, **arrays: Any) -> Trajectory:
         """Return a copy with some knot arrays replaced (the dense copy is kept as is)."""
@@ -138,6 +147,7 @@ def write_trajectory(path: str | Path, trajectory: Trajectory) -> Path:
         "integration": np.array(trajectory.integration),
         "settings": np.array(json.dumps(trajectory.settings)),
         "solver_stats": np.array(json.dumps(trajectory.solver, default=str)),
+        "provenance": np.array(json.dumps(trajectory.provenance)),
     }
     for key, value in trajectory.solver.items():
         if isinstance(value, (bool, int, float, str)):
@@ -155,36 +165,95 @@ def load_trajectory(path: str | Path) -> Trajectory:
     path = Path(path)
     if not path.is_file():
         raise InputFileError(path, "no such trajectory file", hint="make one with hexopt optimize")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {key: data[key] for key in data.files}
-    except (OSError, ValueError) as exc:
-        raise InputFileError(path, f"not a readable .npz file ({exc})") from exc
+    arrays = read_npz(path, "trajectory")
     if str(arrays.get("format", "")) != TRAJECTORY_FORMAT:
         raise InputFileError(
             path, "not a hexopt trajectory file", hint=f"expected format {TRAJECTORY_FORMAT}"
         )
+    for name in (*_GRID, *(f"dense_{n}" for n in _GRID)):
+        kind = arrays[name].dtype.kind if name in arrays else "missing"
+        if kind not in ("biu" if name.endswith("contact") else "iuf"):
+            raise InputFileError(
+                path,
+                f"array {name} is {kind if kind == 'missing' else arrays[name].dtype}, "
+                "not real numbers",
+                hint=_REMAKE,
+            )
     try:
-        knots = TrajectoryGrid(**{name: arrays[name] for name in _GRID})
-        dense = TrajectoryGrid(**{name: arrays[f"dense_{name}"] for name in _GRID})
-        terrain = HeightMap(
-            arrays["terrain_heights"],
-            float(arrays["terrain_resolution"]),
-            tuple(arrays["terrain_origin"]),
-            str(arrays["terrain_name"]),
-        )
-        return Trajectory(
-            knots=knots,
-            dense=dense,
-            joint_names=tuple(str(n) for n in arrays["joint_names"]),
-            foot_names=tuple(str(n) for n in arrays["foot_names"]),
-            robot=str(arrays["robot"]),
-            robot_urdf=str(arrays["robot_urdf"]),
-            terrain=terrain,
-            mu=float(arrays["mu"]),
-            integration=str(arrays["integration"]),
-            settings=json.loads(str(arrays["settings"])),
-            solver=json.loads(str(arrays["solver_stats"])),
-        )
-    except (KeyError, ValueError, TypeError) as exc:
-        raise InputFileError(path, f"malformed trajectory file: {exc!r}") from exc
+        trajectory = _from_arrays(arrays)
+    except HexoptError as error:
+        raise InputFileError(path, f"malformed trajectory file: {error.message}", hint=_REMAKE)
+    except (KeyError, ValueError, TypeError, IndexError) as exc:
+        raise InputFileError(path, f"malformed trajectory file: {exc!r}", hint=_REMAKE) from exc
+    problem = trajectory_problem(trajectory)
+    if problem:
+        raise InputFileError(path, f"malformed trajectory file: {problem}", hint=_REMAKE)
+    return trajectory
+
+
+def trajectory_problem(trajectory: Trajectory) -> str:
+    """What makes ``trajectory`` unusable (inconsistent shapes, NaN/inf values), or ``""``.
+
+    Shapes follow from ``joint_names`` (``nj``) and ``foot_names`` (``nf``): ``q [N, 7 + nj]``,
+    ``v``/``a [N, 6 + nj]``, ``tau [N, nj]``, ``forces``/``feet``/``footholds [N, nf, 3]``,
+    ``contact [N, nf]``, ``com [N, 3]``; times strictly increase; every value is finite.
+    """
+    nj, nf = len(trajectory.joint_names), len(trajectory.foot_names)
+    if nj == 0 or nf == 0:
+        return "no joint_names or no foot_names"
+    if len(set(trajectory.joint_names)) != nj or len(set(trajectory.foot_names)) != nf:
+        return "joint_names or foot_names repeat a name"
+    if not (math.isfinite(trajectory.mu) and trajectory.mu > 0):
+        return f"mu = {trajectory.mu} is not a positive number"
+    shapes = {
+        "t": (), "q": (7 + nj,), "v": (6 + nj,), "a": (6 + nj,), "tau": (nj,),
+        "forces": (nf, 3), "contact": (nf,), "feet": (nf, 3), "com": (3,), "footholds": (nf, 3),
+    }  # fmt: skip
+    for prefix, grid, least in (("", trajectory.knots, 2), ("dense_", trajectory.dense, 1)):
+        if grid.n < least:
+            return f"{prefix}t has {grid.n} samples, needs at least {least}"
+        for name, tail in shapes.items():
+            value = getattr(grid, name)
+            if value.shape != (grid.n, *tail):
+                expected = ", ".join(["N", *map(str, tail)])
+                return (
+                    f"{prefix}{name} has shape {value.shape}, expected [{expected}] for "
+                    f"{nj} joints and {nf} feet"
+                )
+            bad = ~np.isfinite(value)
+            if bad.any():
+                row = int(np.argwhere(bad)[0][0])
+                return f"{prefix}{name} holds NaN or infinite values (first at sample {row})"
+        if np.any(np.diff(grid.t) <= 0.0):
+            return f"{prefix}t does not strictly increase"
+    return ""
+
+
+def _from_arrays(arrays: dict[str, NDArray]) -> Trajectory:
+    knots = TrajectoryGrid(**{name: arrays[name] for name in _GRID})
+    dense = TrajectoryGrid(**{name: arrays[f"dense_{name}"] for name in _GRID})
+    terrain = HeightMap(
+        arrays["terrain_heights"],
+        float(arrays["terrain_resolution"]),
+        tuple(arrays["terrain_origin"]),
+        str(arrays["terrain_name"]),
+    )
+    settings = json.loads(str(arrays["settings"]))
+    solver = json.loads(str(arrays["solver_stats"]))
+    provenance = json.loads(str(arrays["provenance"])) if "provenance" in arrays else {}
+    if not all(isinstance(x, dict) for x in (settings, solver, provenance)):
+        raise TypeError("settings, solver_stats and provenance must be JSON objects")
+    return Trajectory(
+        knots=knots,
+        dense=dense,
+        joint_names=tuple(str(n) for n in arrays["joint_names"]),
+        foot_names=tuple(str(n) for n in arrays["foot_names"]),
+        robot=str(arrays["robot"]),
+        robot_urdf=str(arrays["robot_urdf"]),
+        terrain=terrain,
+        mu=float(arrays["mu"]),
+        integration=str(arrays["integration"]),
+        settings=settings,
+        solver=solver,
+        provenance=provenance,
+    )

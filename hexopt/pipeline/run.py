@@ -278,13 +278,16 @@ def run_problem(
         # Verification reads the file as written, not the optimiser's in-memory result.
         written = None
         if trajectory is not None:
+            from hexopt.verify.provenance import stamp
+
+            trajectory = stamp(trajectory, robot, problem.path)  # robot and problem hashes
             written = write_trajectory(staged / "trajectory.unverified.npz", trajectory)
         with clock.stage("verification", tick=True) as note:
             report = None
             if written is not None:
                 from hexopt.verify.verify import verify_trajectory
 
-                report = verify_trajectory(written, robot=robot)
+                report = verify_trajectory(written, robot=robot, settings=problem.trajopt)
                 failed = [c.name for c in report.failed]
                 note["note"] = (
                     "all checks passed" if report.passed else f"FAILED: {', '.join(failed)}"

@@ -22,9 +22,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import ConfigError, HexoptError, InputFileError, TerrainError
+from hexopt.io.arrays import read_npy, read_npz
 from hexopt.io.atomic import write_npz_atomic
 from hexopt.terrain.heightmap import HeightMap
 
+_NPZ_HINT = "a terrain .npz holds heights [ny, nx] [m], resolution [m/cell] and origin [2] [m]"
 IMAGE_SUFFIXES = (".png", ".tif", ".tiff", ".bmp", ".jpg", ".jpeg", ".pgm", ".gif")
 
 
@@ -78,7 +80,7 @@ def load_terrain(
         if suffix == ".npz":
             return _load_npz(file, resolution, origin)
         if suffix == ".npy":
-            heights = np.load(file, allow_pickle=False)
+            heights = read_npy(file, "terrain")
             return _placed(file, heights, _required_resolution(file, resolution), origin)
         if suffix in IMAGE_SUFFIXES:
             heights = _image_heights(file, height_range)
@@ -87,7 +89,7 @@ def load_terrain(
         raise InputFileError(file, error.message, hint=error.hint) from error
     except HexoptError:
         raise
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError) as exc:
         raise InputFileError(file, f"cannot read terrain file: {exc}") from exc
     raise InputFileError(
         file, f"unknown terrain file kind {suffix!r}", hint="use .npz, .npy or a grayscale .png"
@@ -95,18 +97,18 @@ def load_terrain(
 
 
 def _load_npz(file: Path, resolution: float | None, origin: Sequence[float] | None) -> HeightMap:
-    with np.load(file, allow_pickle=False) as data:
-        missing = [key for key in ("heights", "resolution") if key not in data]
-        if missing:
-            raise InputFileError(
-                file,
-                f"lacks array(s) {', '.join(missing)}",
-                hint="a terrain .npz holds heights [ny, nx], resolution and origin [2]",
-            )
-        heights = data["heights"]
-        file_resolution = float(data["resolution"])
-        file_origin = _pair(data["origin"]) if "origin" in data else None
-        name = str(data["name"]) if "name" in data else ""
+    data = read_npz(file, "terrain")
+    missing = [key for key in ("heights", "resolution") if key not in data]
+    if missing:
+        raise InputFileError(
+            file,
+            f"lacks array(s) {', '.join(missing)}",
+            hint="a terrain .npz holds heights [ny, nx], resolution and origin [2]",
+        )
+    heights = data["heights"]
+    file_resolution = _scalar(file, data["resolution"], "resolution")
+    file_origin = _pair(file, data["origin"]) if "origin" in data else None
+    name = str(data["name"]) if "name" in data and data["name"].ndim == 0 else ""
     if resolution is not None and not np.isclose(float(resolution), file_resolution):
         raise InputFileError(
             file,
@@ -119,11 +121,29 @@ def _load_npz(file: Path, resolution: float | None, origin: Sequence[float] | No
         raise InputFileError(
             file, f"has origin {file_origin}, not {tuple(origin)}", hint="drop the origin option"
         )
+    if not np.isfinite(file_resolution) or file_resolution <= 0.0:
+        raise InputFileError(
+            file, f"resolution {file_resolution} is not a positive number of m/cell", hint=_NPZ_HINT
+        )
     return HeightMap(heights, file_resolution, file_origin, name or f"file({file.name})")
 
 
-def _pair(values: object) -> tuple[float, float]:
-    x, y = np.asarray(values, dtype=float).reshape(2)
+def _scalar(file: Path, value: NDArray, name: str) -> float:
+    if value.shape not in ((), (1,)) or value.dtype.kind not in "iuf":
+        raise InputFileError(
+            file, f"{name} must be one number, got {value.dtype} {value.shape}", hint=_NPZ_HINT
+        )
+    return float(value.reshape(()))
+
+
+def _pair(file: Path, values: object) -> tuple[float, float]:
+    array = np.asarray(values)
+    if array.size != 2 or array.dtype.kind not in "iuf":
+        raise InputFileError(
+            file, f"origin must be two numbers (x, y) [m], got {array.dtype} {array.shape}",
+            hint=_NPZ_HINT,
+        )  # fmt: skip
+    x, y = array.astype(float).reshape(2)
     return float(x), float(y)
 
 
@@ -142,9 +162,14 @@ def _placed(
     file: Path, heights: NDArray, resolution: float, origin: Sequence[float] | None
 ) -> HeightMap:
     array = np.asarray(heights)
-    if array.ndim != 2 or not np.issubdtype(array.dtype, np.number):
-        raise TerrainError(f"heights must be a 2-D numeric array, got {array.dtype} {array.shape}")
-    placed = (-0.5, -(array.shape[0] - 1) * resolution / 2.0) if origin is None else _pair(origin)
+    if array.ndim != 2 or array.dtype.kind not in "iuf":
+        raise TerrainError(
+            f"heights must be a 2-D array of real numbers [m], got {array.dtype} {array.shape}",
+            hint="save a [ny, nx] float array of heights in metres",
+        )
+    placed = (
+        (-0.5, -(array.shape[0] - 1) * resolution / 2.0) if origin is None else _pair(file, origin)
+    )
     return HeightMap(array, resolution, placed, f"file({file.name})")
 
 

@@ -21,6 +21,7 @@ from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.optimize import TrajoptResult, optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.verify import VerificationReport, verify_trajectory
+from hexopt.verify.provenance import stamp
 
 SUCCESS_NAME = "trajectory.npz"
 FAILED_NAME = "trajectory.FAILED.npz"
@@ -77,10 +78,11 @@ def optimize_to_files(
     check_output_dir(out_dir)  # before the solve, creating nothing (Ctrl-C leaves no folder)
     result = optimize_plan(plan, terrain, robot, options, twin=twin)
     folder = ensure_output_dir(out_dir)
-    staged = write_trajectory(folder / ".trajectory.unverified.npz", result.trajectory)
+    trajectory = stamp(result.trajectory, robot, None)  # the robot's content hash
+    staged = write_trajectory(folder / ".trajectory.unverified.npz", trajectory)
     try:
         start = time.perf_counter()
-        verification = verify_trajectory(staged, robot=robot)
+        verification = verify_trajectory(staged, robot=robot, settings=options)
         result.times["verify"] = time.perf_counter() - start
         passed = result.converged and verification.passed
         target = folder / (SUCCESS_NAME if passed else FAILED_NAME)

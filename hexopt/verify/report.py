@@ -79,12 +79,19 @@ class VerificationReport:
         checks: The checks in the order they ran.
         source: The file (or ``"<memory>"``) that was verified.
         times: Wall time of each group of checks [s].
+        notes: Where the physical parameters came from, whether the robot description is the
+            one the file was made with, and every parameter the file claims differently.
+        limits: The physical parameters used (:class:`~hexopt.verify.physics.PhysicsLimits`).
+        solver: What the file records of its solve (name, status, converged, iterations).
 
     """
 
     checks: tuple[Check, ...]
     source: str = "<memory>"
     times: dict[str, float] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+    limits: dict[str, float] = field(default_factory=dict)
+    solver: dict[str, Any] = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:
@@ -109,13 +116,27 @@ class VerificationReport:
             "source": self.source,
             "passed": self.passed,
             "times": dict(self.times),
+            "notes": list(self.notes),
+            "limits": dict(self.limits),
+            "solver": dict(self.solver),
             "checks": [c.to_dict() for c in self.checks],
         }
+
+    def solver_line(self) -> str:
+        """Whether the solver converged, as the file records it."""
+        if not self.solver:
+            return "solver: the file records no solver status"
+        converged = self.solver.get("converged")
+        verdict = {True: "converged", False: "did NOT converge"}.get(converged, "status unknown")
+        name, status = self.solver.get("name", "?"), self.solver.get("status", "?")
+        iterations = self.solver.get("iterations", "?")
+        return f"solver: {name} {verdict} ({status}, {iterations} iterations)"
 
     def format_table(self) -> str:
         """One line per check: name, value, tolerance, PASS/FAIL and where the worst value is."""
         width = max((len(c.name) for c in self.checks), default=10)
-        lines = [f"verification of {self.source}"]
+        lines = [f"verification of {self.source}", f"  {self.solver_line()}"]
+        lines += [f"  note: {note}" for note in self.notes]
         for c in self.checks:
             status = "PASS" if c.passed else "FAIL"
             where = f"  (worst at {c.where})" if c.where and not c.passed else ""

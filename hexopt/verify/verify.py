@@ -16,10 +16,12 @@ import numpy as np
 import pinocchio as pin
 
 from hexopt.errors import HexoptError, OutOfMapError, RobotModelError
-from hexopt.io.trajectory_file import Trajectory, load_trajectory
+from hexopt.io.trajectory_file import Trajectory, load_trajectory, trajectory_problem
 from hexopt.verify import checks
 from hexopt.verify.force_qp import solve_force_qp
 from hexopt.verify.kinematics import evaluate_grid, foot_frame_ids, resample
+from hexopt.verify.physics import PhysicsLimits, reconcile
+from hexopt.verify.provenance import robot_notes, trusted_limits
 from hexopt.verify.report import Check, VerificationReport
 
 GRAVITY = 9.81
@@ -37,19 +39,29 @@ def verify_trajectory(
     trajectory: Trajectory | str | Path,
     *,
     robot: Any = None,
+    settings: Any = None,
+    problem: str | Path | None = None,
     dense_per_interval: int = 20,
     force_qp: bool = True,
 ) -> VerificationReport:
     """Run every check on a trajectory (or a ``trajectory.npz``).
 
+    The physical parameters (friction coefficient, minimum normal force, clearance, CoM margin,
+    torque and velocity limit factors) come from the robot and the problem, never from the file
+    alone (:mod:`hexopt.verify.provenance`); where the file claims other values the report says
+    so and the stricter value is used. Tolerances are the verifier's own.
+
     Args:
         trajectory: The trajectory or the path of its file.
         robot: A loaded robot (``hexopt.robot.load_robot``); by default the file's robot.
+        settings: The trajectory-optimisation settings the trajectory was made with (an options
+            object or a ``[trajopt]`` dict), when the caller made it.
+        problem: A problem file whose ``[trajopt]`` table gives the settings.
         dense_per_interval: Samples per knot interval for the densely sampled checks.
         force_qp: Also run the OSQP contact-force QP at every knot.
 
     Raises:
-        InputFileError: the file cannot be read.
+        InputFileError: the file cannot be read, or its arrays are malformed.
         RobotModelError: the robot's joints or feet do not match the file.
 
     """
@@ -57,18 +69,25 @@ def verify_trajectory(
     if not isinstance(trajectory, Trajectory):
         source = str(trajectory)
         trajectory = load_trajectory(trajectory)
+    else:
+        problem_text = trajectory_problem(trajectory)
+        if problem_text:
+            raise HexoptError(f"malformed trajectory: {problem_text}")
     if robot is None:
         from hexopt.robot import load_robot
 
         robot = load_robot(trajectory.robot)
     model: pin.Model = robot.model
     _check_robot_matches(robot, trajectory)
+    trusted, origin = trusted_limits(trajectory, robot, settings=settings, problem=problem)
+    claims = {"mu": trajectory.mu, **trajectory.settings}
+    limits, differences = reconcile(trusted, claims)
+    notes = (f"physical parameters from {origin}", *robot_notes(trajectory, robot), *differences)
     foot_ids = foot_frame_ids(model, trajectory.foot_names)
     times: dict[str, float] = {}
     out: list[Check] = []
     kn = trajectory.knots
     weight = float(robot.mass) * GRAVITY
-    settings = trajectory.settings
     names = trajectory.joint_names
 
     start = time.perf_counter()
@@ -81,14 +100,14 @@ def verify_trajectory(
         kn.forces,
         loaded,
         normals,
-        trajectory.mu,
-        float(settings.get("min_normal_force", 0.0)),
+        limits.mu,
+        limits.min_normal_force,
         FORCE_TOL * weight,
         trajectory.foot_names,
     )
     tau = dyn.residual[:, 6:]
-    tau_lim = np.asarray(robot.tau_max) * float(settings.get("tau_scale", 1.0))
-    v_lim = np.asarray(robot.v_max) * float(settings.get("velocity_scale", 1.0))
+    tau_lim = np.asarray(robot.tau_max) * limits.tau_scale
+    v_lim = np.asarray(robot.v_max) * limits.velocity_scale
     out.append(
         checks.ratio_limit("torque_limits", kn.t, tau, tau_lim, names, "max |tau| / effort limit")
     )
@@ -128,17 +147,18 @@ def verify_trajectory(
             description="max stance foot speed at the knots",
         )
     )
-    com_margin = float(settings.get("com_margin", -1.0))
-    if com_margin >= 0.0:
-        out.append(checks.support_margin(kn.t, dyn.com, kn.footholds, loaded, com_margin, 1e-6))
+    if limits.com_margin >= 0.0:
+        out.append(
+            checks.support_margin(kn.t, dyn.com, kn.footholds, loaded, limits.com_margin, 1e-6)
+        )
     times["knots"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    out += _dense_checks(trajectory, robot, foot_ids, dense_per_interval, v_lim)
+    out += _dense_checks(trajectory, robot, foot_ids, dense_per_interval, v_lim, limits)
     times["dense"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    out += _dense_copy_checks(trajectory, model, foot_ids, weight, tau_lim)
+    out += _dense_copy_checks(trajectory, model, foot_ids, weight, tau_lim, limits.mu)
     times["dense_copy"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -147,9 +167,17 @@ def verify_trajectory(
 
     if force_qp:
         start = time.perf_counter()
-        out.append(_force_qp_check(trajectory, dyn, normals, weight))
+        out.append(_force_qp_check(trajectory, dyn, normals, weight, limits.mu))
         times["force_qp"] = time.perf_counter() - start
-    return VerificationReport(tuple(out), source, times)
+    return VerificationReport(
+        tuple(out), source, times, notes, limits.to_dict(), _solver_claim(trajectory)
+    )
+
+
+def _solver_claim(trajectory: Trajectory) -> dict[str, Any]:
+    """What the file says about its solve (shown, not trusted: the checks are the verdict)."""
+    keys = ("name", "status", "converged", "iterations")
+    return {k: trajectory.solver[k] for k in keys if k in trajectory.solver}
 
 
 def loaded_feet(contact: np.ndarray) -> np.ndarray:
@@ -165,13 +193,17 @@ def loaded_feet(contact: np.ndarray) -> np.ndarray:
 
 
 def _check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
-    model_joints = tuple(robot.joint_names)
-    if model_joints != tuple(trajectory.joint_names):
-        raise RobotModelError(
-            trajectory.robot,
-            "the robot's joints do not match the trajectory file's joint_names",
-            hint="verify with the robot the trajectory was made for",
-        )
+    for label, mine, theirs in (
+        ("joints", tuple(robot.joint_names), tuple(trajectory.joint_names)),
+        ("feet", tuple(robot.foot_frames), tuple(trajectory.foot_names)),
+    ):
+        if mine != theirs:
+            raise RobotModelError(
+                robot.name,
+                f"its {len(mine)} {label} do not match the trajectory's {len(theirs)} "
+                f"{'joint_names' if label == 'joints' else 'foot_names'}",
+                hint="verify with the robot the trajectory was made for",
+            )
 
 
 def _normals(trajectory: Trajectory, footholds: np.ndarray) -> np.ndarray:
@@ -191,7 +223,12 @@ def _terrain_height(trajectory: Trajectory, points: np.ndarray) -> np.ndarray:
 
 
 def _dense_checks(
-    trajectory: Trajectory, robot: Any, foot_ids: list[int], per: int, v_lim: np.ndarray
+    trajectory: Trajectory,
+    robot: Any,
+    foot_ids: list[int],
+    per: int,
+    v_lim: np.ndarray,
+    limits: PhysicsLimits,
 ) -> list[Check]:
     kn = trajectory.knots
     model = robot.model
@@ -201,10 +238,8 @@ def _dense_checks(
     nxt = np.minimum(interval + 1, len(kn.t) - 1)
     stance = kn.contact[interval] & kn.contact[nxt]
     footholds = kn.footholds[interval]
-    swing, frac = checks.swing_profile(
-        kn.t, kn.contact, t, float(trajectory.settings.get("clearance_ramp", 0.25))
-    )
-    required = frac * float(trajectory.settings.get("clearance", 0.0))
+    swing, frac = checks.swing_profile(kn.t, kn.contact, t, limits.clearance_ramp)
+    required = frac * limits.clearance
     height = _terrain_height(trajectory, dyn.feet)
     on_terrain = np.abs(kn.footholds[..., 2] - _terrain_height(trajectory, kn.footholds))
     qj = np.vstack([kn.q[:, 7:], q[:, 7:]])
@@ -287,14 +322,16 @@ def _dense_rule_error(kn: Any, de: Any, model: pin.Model) -> float:
     return float(worst)
 
 
-def _force_qp_check(trajectory: Trajectory, dyn: Any, normals: np.ndarray, weight: float) -> Check:
+def _force_qp_check(
+    trajectory: Trajectory, dyn: Any, normals: np.ndarray, weight: float, mu: float
+) -> Check:
     kn = trajectory.knots
     loaded = loaded_feet(kn.contact)
     residuals = np.zeros(kn.n)
     for k in range(kn.n):
         stance = np.flatnonzero(loaded[k])
         result = solve_force_qp(
-            dyn.jacobians[k, stance][:, :, :6], dyn.rnea[k, :6], normals[k, stance], trajectory.mu
+            dyn.jacobians[k, stance][:, :, :6], dyn.rnea[k, :6], normals[k, stance], mu
         )
         residuals[k] = result.residual
     k = int(np.argmax(residuals))
@@ -309,7 +346,12 @@ def _force_qp_check(trajectory: Trajectory, dyn: Any, normals: np.ndarray, weigh
 
 
 def _dense_copy_checks(
-    trajectory: Trajectory, model: pin.Model, foot_ids: list[int], weight: float, tau_lim: Any
+    trajectory: Trajectory,
+    model: pin.Model,
+    foot_ids: list[int],
+    weight: float,
+    tau_lim: Any,
+    mu: float,
 ) -> list[Check]:
     """The file's dense copy satisfies the dynamics, contact and torque checks too."""
     de = trajectory.dense
@@ -321,7 +363,7 @@ def _dense_copy_checks(
         de.forces,
         de.contact,
         normals,
-        trajectory.mu,
+        mu,
         0.0,  # between knots: unilateral contact (the minimum normal force is a knot margin)
         FORCE_TOL * weight,
         trajectory.foot_names,
