@@ -1,0 +1,63 @@
+"""Converged but failed verification: never written as a success, exit 5, the report says why.
+
+The case is real, not staged: with torque limits at 40 % the NLP meets them at its knots and
+converges, but the dense copy's torques between knots (where the NLP does not look) exceed
+them, which the verifier's dense check finds.
+"""
+
+import json
+
+import pytest
+
+from hexopt.cli import main
+from hexopt.paths import problems_dir
+from hexopt.robot import load_robot
+from hexopt.terrain import save_terrain
+from hexopt.terrain.registry import make_terrain
+from hexopt.trajopt.standard_plans import tripod_walk_plan
+
+
+def test_optimize_writes_failed_file_and_exits_5(tmp_path, capsys):
+    """``hexopt optimize``: trajectory.FAILED.npz (no trajectory.npz), report.json with the
+    failed check, exit 5 and an error line naming the check."""
+    robot = load_robot("snake_monster")
+    terrain = make_terrain("flat", length=1.0, width=1.0)
+    plan = tripod_walk_plan(robot, terrain, n_steps=2, step_length=0.06, phase_duration=0.8)
+    save_terrain(terrain, tmp_path / "terrain.npz")
+    plan.save(tmp_path / "plan.json")
+    out = tmp_path / "out"
+    code = main(
+        ["optimize", str(tmp_path / "plan.json"), "--terrain", str(tmp_path / "terrain.npz")]
+        + ["--out", str(out), "--knots-per-phase", "4", "--tau-scale", "0.4", "--no-diagnose"]
+    )
+    captured = capsys.readouterr()
+    assert code == 5, captured.err
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.FAILED.npz"]
+    report = json.loads((out / "report.json").read_text())
+    assert report["passed"] is False
+    assert report["solver"]["converged"] is True
+    assert report["trajectory"] == "trajectory.FAILED.npz"
+    failed = [c["name"] for c in report["verification"]["checks"] if not c["passed"]]
+    assert failed == ["dense_torque_limits"]
+    assert "failed verification: dense_torque_limits" in captured.err
+    assert "Traceback" not in captured.err
+
+
+@pytest.mark.slow
+def test_plan_writes_rejected_file_and_exits_5(tmp_path, capsys):
+    """``hexopt plan``: trajectory.rejected.npz (no trajectory.npz), report.json verdict,
+    exit 5."""
+    problem = tmp_path / "p.toml"
+    text = (problems_dir() / "flat.toml").read_text().replace("x = 1.5", "x = 0.3")
+    problem.write_text(
+        text + "\n[trajopt]\nknots_per_phase = 4\ntau_scale = 0.4\ndiagnose = false\n"
+    )
+    out = tmp_path / "out"
+    code = main(["plan", str(problem), "--out", str(out), "--pictures", "none", "--quiet"])
+    captured = capsys.readouterr()
+    assert code == 5, captured.err
+    names = {p.name for p in out.iterdir()}
+    assert "trajectory.rejected.npz" in names and "trajectory.npz" not in names
+    report = json.loads((out / "report.json").read_text())
+    assert "dense_torque_limits" in json.dumps(report)
+    assert "FAILED" in captured.out
