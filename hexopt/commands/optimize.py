@@ -77,6 +77,7 @@ def _terrain(args: argparse.Namespace, plan_terrain: str):  # noqa: ANN202 - Hei
 def run(args: argparse.Namespace) -> int:
     """Run ``hexopt optimize``."""
     from hexopt.footsteps.plan import FootstepPlan
+    from hexopt.pipeline.plausibility import check_heights
     from hexopt.robot import load_robot
     from hexopt.trajopt.run import optimize_to_files
 
@@ -84,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
     plan = FootstepPlan.load(args.plan)
     terrain = _terrain(args, plan.terrain)
     robot = load_robot(plan.robot)
+    check_heights(terrain, robot)
     outcome = optimize_to_files(plan, terrain, robot, options, args.out)
     result = outcome.result
     print(result.summary())

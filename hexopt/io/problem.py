@@ -59,10 +59,15 @@ class RobotSpec:
 
 @dataclass(frozen=True)
 class TerrainSpec:
-    """``[terrain]``: the table as written, and the folder its relative paths start from."""
+    """``[terrain]``: the table as written, and the folder its relative paths start from.
+
+    ``from_command_line``: the table was made from ``--terrain``/``--resolution``/... options
+    (errors then name the option, not the problem file).
+    """
 
     table: dict[str, Any]
     base_dir: Path
+    from_command_line: bool = False
 
 
 @dataclass(frozen=True)
@@ -120,13 +125,19 @@ class Problem:
         try:
             return terrain_from_spec(self.terrain.table, self.terrain.base_dir)
         except ConfigError as error:
+            if self.terrain.from_command_line:
+                option = "--" + error.field.replace("_", "-")
+                raise ConfigError(
+                    option, error.value, error.message.split(": ", 1)[-1], hint=error.hint
+                ) from error
             raise ProblemFileError(
                 self.path, f"[terrain] {error.message}", key=error.field, hint=error.hint
             ) from error
 
     def with_terrain_file(self, path: str | Path) -> Problem:
         """Return the same problem on the terrain file ``path`` (relative to the working dir)."""
-        return replace(self, terrain=TerrainSpec({"file": str(Path(path).resolve())}, Path(".")))
+        table = {"file": str(Path(path).resolve())}
+        return replace(self, terrain=TerrainSpec(table, Path("."), from_command_line=True))
 
 
 def load_problem(path: str | Path) -> Problem:
@@ -254,7 +265,15 @@ def _costmap(table: dict[str, Any], path: Path, base_dir: Path) -> str:
     if model in ("default", "oracle"):
         return model
     file = Path(model)
-    return str(file if file.is_absolute() else base_dir / file)
+    file = file if file.is_absolute() else base_dir / file
+    if not file.is_file():
+        raise ProblemFileError(
+            path,
+            f"[costmap] model file {file} not found",
+            key="costmap.model",
+            hint='train one (hexopt experiments) or set [costmap] model = "default"',
+        )
+    return str(file)
 
 
 def _output(table: dict[str, Any], path: Path, name: str) -> str:

@@ -26,6 +26,7 @@ from hexopt.io.atomic import write_json_atomic
 from hexopt.io.problem import GoalRegion, Problem
 from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
+from hexopt.pipeline.plausibility import check_heights
 from hexopt.pipeline.report import (
     StageTime,
     count_steps,
@@ -189,6 +190,12 @@ def check_endpoints(terrain: Any, problem: Problem, feet_xy: np.ndarray) -> None
         mx, my = footprint_margins(np.asarray(feet_xy, dtype=float), yaw)
         if x - mx < x0 or x + mx > x1 or y - my < y0 or y + my > y1:
             where = "off the map" if not bool(terrain.contains(x, y)) else "too close to its edge"
+            if x1 - x0 < 2 * mx or y1 - y0 < 2 * my:
+                raise TerrainError(
+                    f"the terrain map ({x1 - x0:.3f} m x {y1 - y0:.3f} m) is smaller than the "
+                    f"robot's standing footprint ({2 * mx:.3f} m x {2 * my:.3f} m)",
+                    hint="use a larger map (more cells or a coarser resolution)",
+                )
             raise TerrainError(
                 f"the {label} ({x:.3f}, {y:.3f}) m is {where}: the terrain covers "
                 f"x in [{x0:.3f}, {x1:.3f}] m, y in [{y0:.3f}, {y1:.3f}] m and the standing "
@@ -225,7 +232,8 @@ def run_problem(
 
     Raises:
         OutputError: the output folder cannot be written (checked before any work).
-        TerrainError: start or goal off the map.
+        TerrainError: start or goal off the map, or heights out of proportion to the robot.
+        ConfigError: the gait cannot walk the robot (tripod on unequal sides).
         PlanningError: the footstep search found no way to the goal.
         HexoptError: any stage's input error.
 
@@ -240,8 +248,11 @@ def run_problem(
         note["note"] = f"{terrain.nx} x {terrain.ny} cells at {terrain.resolution * 100:g} cm"
     with clock.stage("robot") as note:
         from hexopt.robot import load_robot
+        from hexopt.robot.check import check_gait
 
         robot = load_robot(problem.robot.spec)
+        check_heights(terrain, robot)
+        check_gait(robot, problem.gait.type)
         check_endpoints(terrain, problem, standing_feet(robot))
         note["note"] = f"{robot.name}: {len(robot.leg_names)} legs, {robot.mass:.1f} kg"
     with clock.stage("cost map") as note:

@@ -123,6 +123,42 @@ def _leg_findings(robot: Robot) -> list[Finding]:
     return findings
 
 
+def uneven_sides(robot: Robot) -> str:
+    """Why the tripod and ripple gaits cannot walk this robot, or ``""`` when they can.
+
+    Both pair the legs across the body, so they need as many left as right legs (a five-legged
+    robot's tripod would leave two feet down, which no footstep plan can balance on).
+    """
+    from hexopt.gait.schedule import leg_layout, swing_groups
+
+    left, right = leg_layout(robot.leg_names, robot.hip_positions)
+    if len(left) == len(right):
+        return ""
+    groups = swing_groups("tripod", robot.leg_names, robot.hip_positions)
+    down = len(robot.leg_names) - max(len(g) for g in groups)
+    return (
+        f"{len(robot.leg_names)} legs, {len(left)} left and {len(right)} right: the tripod gait "
+        f"would leave {down} feet down and the ripple gait needs as many left as right legs; "
+        "walk it with gait type 'wave'"
+    )
+
+
+def check_gait(robot: Robot, gait_type: str) -> None:
+    """Fail early when a problem's gait cannot walk the robot (see :func:`uneven_sides`).
+
+    Raises:
+        ConfigError: a tripod or ripple gait on a robot with unequal sides.
+
+    """
+    from hexopt.errors import ConfigError
+
+    reason = uneven_sides(robot) if gait_type in ("tripod", "ripple") else ""
+    if reason:
+        raise ConfigError(
+            "gait.type", gait_type, reason, hint="set [gait] type = 'wave' in the problem file"
+        )
+
+
 def check_robot(name_or_path: str | Path) -> list[Finding]:
     """Check a robot name, ``robot.toml`` or URDF; returns every finding (never raises)."""
     try:
@@ -142,6 +178,12 @@ def check_robot(name_or_path: str | Path) -> list[Finding]:
     if robot.mass <= 0:
         findings.append(Finding("missing", "inertia", "total mass is zero"))
     findings += _leg_findings(robot) + _foot_frame_findings(description, robot)
+    try:
+        uneven = uneven_sides(robot)
+    except HexoptError as error:
+        uneven = error.message
+    if uneven:
+        findings.append(Finding("warning", "gait", uneven))
     findings += _limit_findings(robot)
     try:
         robot.standing_configuration()
