@@ -15,12 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from hexopt.footsteps.plan import FootstepPlan
-from hexopt.io.atomic import ensure_output_dir, write_json_atomic
+from hexopt.io.atomic import check_output_dir, ensure_output_dir, write_json_atomic
 from hexopt.io.trajectory_file import write_trajectory
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.optimize import TrajoptResult, optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.verify import VerificationReport, verify_trajectory
+from hexopt.verify.provenance import stamp
 
 SUCCESS_NAME = "trajectory.npz"
 FAILED_NAME = "trajectory.FAILED.npz"
@@ -74,12 +75,14 @@ def optimize_to_files(
         OutputError: ``out_dir`` cannot be written.
 
     """
-    folder = ensure_output_dir(out_dir)
+    check_output_dir(out_dir)  # before the solve, creating nothing (Ctrl-C leaves no folder)
     result = optimize_plan(plan, terrain, robot, options, twin=twin)
-    staged = write_trajectory(folder / ".trajectory.unverified.npz", result.trajectory)
+    folder = ensure_output_dir(out_dir)
+    trajectory = stamp(result.trajectory, robot, None)  # the robot's content hash
+    staged = write_trajectory(folder / ".trajectory.unverified.npz", trajectory)
     try:
         start = time.perf_counter()
-        verification = verify_trajectory(staged, robot=robot)
+        verification = verify_trajectory(staged, robot=robot, settings=options)
         result.times["verify"] = time.perf_counter() - start
         passed = result.converged and verification.passed
         target = folder / (SUCCESS_NAME if passed else FAILED_NAME)
