@@ -9,6 +9,10 @@
   FILE``: train a model on label files (from ``hexopt label``) and/or ``--oracle-terrain NAME``
   patches labelled by the oracle; ``.json`` for L1-LR, ``.joblib`` for forests; use it with
   ``hexopt costmap TERRAIN --model FILE``.
+- ``hexopt experiments solvers [--problems FILES|GLOB] [--solvers LIST] [--repeats N]
+  [--scheduler ADDRESS] [--timeout S] --out DIR``: every problem × solver configuration on Dask
+  (:mod:`hexopt.comparison`): ``results.csv`` (resumable), ``runs/``, ``profiles.png``,
+  ``summary.md``.
 """
 
 from __future__ import annotations
@@ -63,6 +67,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument("--seed", type=int, default=0)
     train.add_argument("--out", type=Path, required=True, help="model file (.json / .joblib)")
     train.set_defaults(func=run_train)
+    _register_solvers(sub)
     parser.set_defaults(func=lambda args: parser.print_help() or 2)
 
 
@@ -161,5 +166,61 @@ def run_train(args: argparse.Namespace) -> int:
     print(
         f"wrote {path}: {model.name} on {len(data)} patches ({int((data.labels == -1).sum())} "
         f"bad), training accuracy {100 * train_acc:.1f} %"
+    )
+    return 0
+
+
+def _register_solvers(sub: argparse._SubParsersAction) -> None:
+    from hexopt.comparison.configurations import DEFAULT_CONFIGURATIONS
+
+    solvers = sub.add_parser("solvers", help="compare solver configurations on problems (Dask)")
+    solvers.add_argument(
+        "--problems", nargs="*", default=[], metavar="FILE|GLOB",
+        help="problem files, globs or shipped names [all shipped problems]",
+    )  # fmt: skip
+    solvers.add_argument(
+        "--solvers", default=None, metavar="LIST",
+        help=f"comma-separated configurations [{','.join(DEFAULT_CONFIGURATIONS)}]; "
+        "`--solvers list` prints them all",
+    )  # fmt: skip
+    solvers.add_argument("--repeats", type=int, default=1, help="runs of each pair [1]")
+    solvers.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS",
+        help="an existing Dask scheduler, tcp://HOST:PORT [a local cluster]",
+    )  # fmt: skip
+    solvers.add_argument("--workers", type=int, default=2, help="local cluster workers [2]")
+    solvers.add_argument(
+        "--timeout", type=float, default=600.0, metavar="S", help="wall-time limit of a run [600]"
+    )
+    solvers.add_argument("--out", type=Path, required=True, help="output folder")
+    solvers.add_argument("--no-progress", action="store_true", help="no progress bar")
+    solvers.set_defaults(func=run_solvers)
+
+
+def run_solvers(args: argparse.Namespace) -> int:
+    """Run a solver-comparison sweep and print where its files are."""
+    from hexopt.comparison.configurations import all_configurations, select_configurations
+    from hexopt.comparison.problem_files import select_problem_files
+    from hexopt.comparison.sweep import SweepOptions, run_sweep
+
+    if args.solvers == "list":
+        for config in all_configurations().values():
+            extra = f"  [unavailable: {config.unavailable}]" if config.unavailable else ""
+            print(f"{config.name:20s} {config.description}{extra}")
+        return 0
+    options = SweepOptions(
+        problems=select_problem_files(args.problems),
+        configurations=select_configurations(args.solvers),
+        out=args.out,
+        repeats=args.repeats,
+        timeout_s=args.timeout,
+        scheduler=args.scheduler,
+        n_workers=args.workers,
+    )
+    records = run_sweep(options, progress=not args.no_progress)
+    verified = sum(r.verified for r in records)
+    print(
+        f"{len(records)} runs, {verified} verified; wrote results.csv, runs/, profiles.png and "
+        f"summary.md to {args.out}"
     )
     return 0
