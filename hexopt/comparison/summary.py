@@ -84,8 +84,9 @@ def write_summary(records: Sequence[RunRecord], options: Any, path: str | Path) 
         [
             "# Solver comparison",
             f"Machine: {options.machine}: {machine_line()}.  \n"
-            f"Cluster: {cluster}. Wall-time limit per run: {options.timeout_s:g} s; "
-            f"repeats: {options.repeats}.",
+            f"Cluster: {cluster}. Wall-time limit per run: {options.timeout_s:g} s in the last "
+            "invocation (a resumed sweep keeps earlier rows; a timed-out run's note names its "
+            f"own limit); repeats: {options.repeats}.",
             "A problem counts as solved by a configuration only if every repeat's trajectory "
             "file passed `hexopt verify`; `profiles.png` draws the Dolan–Moré profiles of "
             "solve time and iterations on that basis.",
