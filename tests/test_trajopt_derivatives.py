@@ -12,13 +12,27 @@ from hexopt.trajopt.transcription import build_nlp
 
 
 @pytest.fixture(scope="module")
-def nlp():
+def problem():
     robot = load_robot("snake_monster")
     terrain = make_terrain("fractal", length=2.0, seed=4, flat_start=0.1)
     plan = tripod_walk_plan(robot, terrain, 1, 0.08)
     sched = knot_schedule(plan, 3).in_leg_order(plan.leg_names, robot.leg_names)
-    guess = initial_guess(robot, sched)
-    return build_nlp(robot, SymbolicTwin(robot), terrain, sched, guess, TrajoptOptions(), 0.9)
+    return robot, SymbolicTwin(robot), terrain, sched, initial_guess(robot, sched)
+
+
+def _build(problem, **options):
+    return build_nlp(*problem[:4], problem[4], TrajoptOptions(**options), 0.9)
+
+
+@pytest.fixture(scope="module", params=["sx", "compiled"])
+def nlp(request, problem):
+    return _build(problem, kernels=request.param)
+
+
+@pytest.fixture(scope="module")
+def reference(problem):
+    """The NLP with the terrain inline (the SX path): CasADi's AD of it is the reference."""
+    return _build(problem, kernels="sx", structured_derivatives=False)
 
 
 def _point(nlp, seed):
@@ -27,29 +41,43 @@ def _point(nlp, seed):
     return w, rng.standard_normal(nlp.lbg.size), 0.7
 
 
-def test_structured_jacobian_equals_automatic_differentiation(nlp):
+def _dense(value):
+    return np.asarray(ca.densify(value))
+
+
+def test_values_do_not_depend_on_how_the_terrain_enters(nlp, reference):
+    """f and g (solver's and AD reference graphs) equal those with the terrain's B-spline inline."""
+    w, _, _ = _point(nlp, 0)
+    ref = ca.Function("ref", [reference.nlp["x"]], [reference.nlp["f"], reference.nlp["g"]])(w)
+    for graph in (nlp.nlp, nlp.evaluated):
+        got = ca.Function("got", [graph["x"]], [graph["f"], graph["g"]])(w)
+        np.testing.assert_allclose(_dense(got[0]), _dense(ref[0]), rtol=1e-12)
+        np.testing.assert_allclose(_dense(got[1]), _dense(ref[1]), atol=1e-12)
+
+
+def test_structured_jacobian_equals_automatic_differentiation(nlp, reference):
     """jac_g assembled from one differentiated knot equals CasADi's AD of the whole g."""
     w, _, _ = _point(nlp, 0)
-    x = nlp.nlp["x"]
-    reference = ca.Function("ref", [x], [nlp.nlp["g"], ca.jacobian(nlp.nlp["g"], x)])
-    g_ref, j_ref = (np.asarray(ca.densify(v)) for v in reference(w))
-    g, j = (np.asarray(ca.densify(v)) for v in nlp.derivatives["jac_g"](w, []))
-    np.testing.assert_allclose(g, g_ref, atol=1e-12)
-    np.testing.assert_allclose(j, j_ref, atol=1e-9, rtol=1e-9)
+    x = reference.nlp["x"]
+    g = reference.nlp["g"]
+    g_ref, j_ref = (_dense(v) for v in ca.Function("ref", [x], [g, ca.jacobian(g, x)])(w))
+    g_s, j_s = (_dense(v) for v in nlp.derivatives["jac_g"](w, []))
+    np.testing.assert_allclose(g_s, g_ref, atol=1e-12)
+    np.testing.assert_allclose(j_s, j_ref, atol=1e-9, rtol=1e-9)
 
 
-def test_structured_gradient_and_hessian_equal_automatic_differentiation(nlp):
+def test_structured_gradient_and_hessian_equal_automatic_differentiation(nlp, reference):
     """grad_f and the upper triangle of the Lagrangian Hessian match CasADi's AD."""
     w, lam, sigma = _point(nlp, 1)
-    x, f, g = nlp.nlp["x"], nlp.nlp["f"], nlp.nlp["g"]
+    x, f, g = reference.nlp["x"], reference.nlp["f"], reference.nlp["g"]
     lam_sym, sig_sym = ca.MX.sym("l", g.shape[0]), ca.MX.sym("s")
     lagrangian = sig_sym * f + ca.dot(lam_sym, g)
-    reference = ca.Function(
+    ref = ca.Function(
         "ref", [x, sig_sym, lam_sym], [f, ca.gradient(f, x), ca.triu(ca.hessian(lagrangian, x)[0])]
     )
-    f_ref, grad_ref, h_ref = (np.asarray(ca.densify(v)) for v in reference(w, sigma, lam))
-    f_s, grad_s = (np.asarray(ca.densify(v)) for v in nlp.derivatives["grad_f"](w, []))
-    h_s = np.asarray(ca.densify(nlp.derivatives["hess_lag"](w, [], sigma, lam)))
+    f_ref, grad_ref, h_ref = (_dense(v) for v in ref(w, sigma, lam))
+    f_s, grad_s = (_dense(v) for v in nlp.derivatives["grad_f"](w, []))
+    h_s = _dense(nlp.derivatives["hess_lag"](w, [], sigma, lam))
     np.testing.assert_allclose(f_s, f_ref, rtol=1e-12)
     np.testing.assert_allclose(grad_s, grad_ref, atol=1e-9, rtol=1e-9)
     np.testing.assert_allclose(h_s, h_ref, atol=1e-7, rtol=1e-7)
@@ -63,3 +91,26 @@ def test_jacobian_matches_finite_differences(nlp):
     fd = (np.asarray(g_fun(w + d)) - np.asarray(g_fun(w - d))).ravel() / 2.0
     _, j = nlp.derivatives["jac_g"](w, [])
     np.testing.assert_allclose(np.asarray(ca.mtimes(j, d)).ravel(), fd, atol=1e-9)
+
+
+def test_gauss_newton_hessian_is_the_cost_residuals_jtj(problem):
+    """hessian="gauss_newton" gives 2σ·JᵣᵀJᵣ of the cost residuals: positive semi-definite, free
+    of the multipliers, and equal to the exact Hessian of the cost wherever the cost is linear
+    least squares (the force-rate and acceleration terms)."""
+    nlp = _build(problem, kernels="sx", hessian="gauss_newton")
+    w, lam, sigma = _point(nlp, 4)
+    h1 = _dense(nlp.derivatives["hess_lag"](w, [], sigma, lam))
+    h2 = _dense(nlp.derivatives["hess_lag"](w, [], sigma, 3.0 * lam))
+    np.testing.assert_array_equal(h1, h2)
+    full = np.triu(h1) + np.triu(h1, 1).T
+    assert np.linalg.eigvalsh(full).min() > -1e-8 * np.abs(full).max()
+    nv = nlp.nv
+    exact = _dense(_build(problem, kernels="sx").derivatives["hess_lag"](w, [], sigma, 0 * lam))
+    a = slice(2 * nv, 3 * nv)  # acceleration of knot 0: cost sqrt(w)·a only
+    np.testing.assert_allclose(h1[a, a], exact[a, a], rtol=1e-9, atol=1e-12)
+
+
+def test_limited_memory_gives_no_hessian(problem):
+    """hessian="limited_memory" hands IPOPT no hess_lag (it builds its own L-BFGS model)."""
+    nlp = _build(problem, kernels="sx", hessian="limited_memory")
+    assert nlp.derivatives is not None and "hess_lag" not in nlp.derivatives

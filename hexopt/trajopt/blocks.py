@@ -68,7 +68,7 @@ def interval_swing_fraction(schedule: KnotSchedule, k: int, i: int, frac: float)
 
 
 def knot_parameters(
-    robot: Any, terrain: HeightMap, schedule: KnotSchedule, guess: InitialGuess
+    robot: Any, terrain: HeightMap, schedule: KnotSchedule, guess: InitialGuess, mu: float
 ) -> NDArray[np.float64]:
     """``[n_p, N]`` knot parameters (layout of :func:`hexopt.trajopt.stage.knot_function`)."""
     n, nf = schedule.contact.shape
@@ -84,7 +84,7 @@ def knot_parameters(
             np.concatenate([
                 guess.q[k], normals[k].ravel(), np.ravel(t1), np.ravel(t2),
                 edges.ravel(order="F"), (~schedule.contact[k]).astype(float),
-                schedule.swing_reference[k].ravel(), np.asarray(stance_cost, dtype=float),
+                schedule.swing_reference[k].ravel(), np.asarray(stance_cost, dtype=float), [mu],
             ])
         )  # fmt: skip
     return np.stack(columns, axis=1)

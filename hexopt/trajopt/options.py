@@ -18,6 +18,8 @@ QP_SOLVERS = ("qpoases", "osqp")
 DYNAMICS = ("full",)
 FRICTION_MODELS = ("pyramid", "cone")
 LINEAR_SOLVERS = ("mumps",)
+KERNELS = ("compiled", "sx")
+HESSIANS = ("exact", "gauss_newton", "limited_memory")
 #: MUMPS fill-reducing orderings by name (IPOPT's ``mumps_pivot_order``); ``auto`` lets MUMPS pick.
 MUMPS_ORDERINGS = {"amd": 0, "amf": 2, "scotch": 3, "pord": 4, "metis": 5, "qamd": 6, "auto": 7}
 
@@ -101,6 +103,14 @@ class TrajoptOptions:
         structured_derivatives: Give the solver Jacobian and Hessian assembled from one
             differentiated knot (:mod:`hexopt.trajopt.derivatives`) instead of CasADi's AD of
             the whole NLP (same values, set-up time independent of the number of knots).
+        kernels: How the knot and interval functions and their derivatives are evaluated:
+            ``"compiled"`` (C code compiled once per robot and options, cached on disk, the
+            terrain passed as data; needs gcc) or ``"sx"`` (CasADi's SX virtual machine, the
+            terrain inline: the path before compiled kernels). See
+            :mod:`hexopt.trajopt.kernels`.
+        hessian: Second derivatives given to IPOPT: ``"exact"`` (Hessian of the Lagrangian),
+            ``"gauss_newton"`` (``2 JᵀJ`` of the cost residuals; constraint curvature dropped) or
+            ``"limited_memory"`` (IPOPT's L-BFGS approximation).
         diagnose: After a failed solve, re-solve with the limits made elastic to name the limits
             that cannot be met (:mod:`hexopt.trajopt.diagnosis`).
         print_level: Solver verbosity (0 silent).
@@ -131,6 +141,8 @@ class TrajoptOptions:
     constraint_tolerance: float = 1e-7
     expand: bool = True
     structured_derivatives: bool = True
+    kernels: str = "compiled"
+    hessian: str = "exact"
     diagnose: bool = True
     print_level: int = 0
 
@@ -141,6 +153,8 @@ class TrajoptOptions:
         _choice("linear_solver", self.linear_solver, LINEAR_SOLVERS)
         _choice("linear_solver_ordering", self.linear_solver_ordering, tuple(MUMPS_ORDERINGS))
         _choice("dynamics", self.dynamics, DYNAMICS)
+        _choice("kernels", self.kernels, KERNELS)
+        _choice("hessian", self.hessian, HESSIANS)
         _choice("friction", self.friction, FRICTION_MODELS)
         _at_least("knots_per_phase", self.knots_per_phase, 2)
         _at_least("swing_samples", self.swing_samples, 0)
@@ -252,6 +266,8 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "constraint_tolerance": (int, float),
     "expand": (bool,),
     "structured_derivatives": (bool,),
+    "kernels": (str,),
+    "hessian": (str,),
     "diagnose": (bool,),
     "print_level": (int,),
 }

@@ -72,8 +72,11 @@ def available_solvers() -> list[str]:
 def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict[str, Any]]:
     common: dict[str, Any] = {"expand": options.expand, "print_time": False}
     if options.solver == "ipopt":
-        return "ipopt", common | (nlp.derivatives or {}) | {
+        custom = nlp.derivatives or {}
+        quasi_newton = options.hessian == "limited_memory"
+        return "ipopt", common | custom | {
             "ipopt": {
+                "hessian_approximation": "limited-memory" if quasi_newton else "exact",
                 "print_level": options.print_level,
                 "max_iter": options.max_iter,
                 "tol": options.tolerance,
@@ -155,8 +158,9 @@ def make_solver(
     if on_iteration is not None and plugin != "fatrop":
         callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration)
         plugin_options = plugin_options | {"iteration_callback": callback}
+    problem = nlp.nlp
     start = time.perf_counter()
-    solver = ca.nlpsol("walking_nlp", plugin, nlp.nlp, plugin_options)
+    solver = ca.nlpsol("walking_nlp", plugin, problem, plugin_options)
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
     return solver, time.perf_counter() - start
 

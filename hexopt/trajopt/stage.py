@@ -22,7 +22,10 @@ import casadi as ca
 import numpy as np
 
 from hexopt.trajopt.chart import from_chart, to_chart
+from hexopt.trajopt.ground import InterpolantGround, LocalQuadraticGround
 from hexopt.trajopt.options import TrajoptOptions
+
+Ground = InterpolantGround | LocalQuadraticGround
 
 MAX_EDGES = 6  # support-polygon half-planes per knot (hexapod: at most 6 stance feet)
 COST_NAMES = (
@@ -74,30 +77,34 @@ class KnotRows:
 
 def knot_parameter_size(nq: int, nf: int) -> int:
     """Length of the knot parameter vector (see :func:`knot_function`)."""
-    return nq + 9 * nf + 2 * MAX_EDGES + nf + 3 * nf + nf
+    return nq + 9 * nf + 2 * MAX_EDGES + nf + 3 * nf + nf + 1
 
 
-def knot_function(
-    robot: Any, twin: Any, height: ca.Function, options: TrajoptOptions, mu: float
-) -> ca.Function:
-    """``(w_k, p_k) -> (rows, costs)`` of one knot.
+def knot_function(robot: Any, twin: Any, ground: Ground, options: TrajoptOptions) -> ca.Function:
+    """``(w_k, p_k, t_k) -> (rows, costs, residuals)`` of one knot.
 
     The parameter ``p_k`` is ``[q_ref (nq), normals (3 nf), tangents t1 (3 nf), t2 (3 nf),
-    polygon normals (2 MAX_EDGES), swing mask (nf), swing reference (3 nf), stance mask (nf)]``.
+    polygon normals (2 MAX_EDGES), swing mask (nf), swing reference (3 nf), stance mask (nf),
+    friction coefficient μ]`` (μ is data, so that one compiled kernel serves every μ);
+    ``t_k`` the terrain data under the feet (``ground.per_point`` values per foot, see
+    :mod:`hexopt.trajopt.ground`). ``costs`` are the terms of :data:`COST_NAMES` but the last;
+    each is the squared norm of its slice of ``residuals`` (for Gauss–Newton Hessians).
     """
     nq, nv = robot.nq, robot.nv
     nf = len(robot.leg_names)
     w = ca.SX.sym("w", 3 * nv + 3 * nf)
     p = ca.SX.sym("p", knot_parameter_size(nq, nf))
+    t = ca.SX.sym("t", ground.per_point * nf)
     delta, v, a, f = w[:nv], w[nv : 2 * nv], w[2 * nv : 3 * nv], w[3 * nv :]
     it = iter(range(p.shape[0]))
     take = lambda size: p[[next(it) for _ in range(size)]]  # noqa: E731
     q_ref, normals, t1, t2 = take(nq), take(3 * nf), take(3 * nf), take(3 * nf)
-    edges, swing_mask, swing_ref, stance_mask = (
+    edges, swing_mask, swing_ref, stance_mask, mu = (
         take(2 * MAX_EDGES),
         take(nf),
         take(3 * nf),
         take(nf),
+        take(1),
     )
     weight = robot.mass * 9.81
     q = from_chart(q_ref, delta)
@@ -109,7 +116,7 @@ def knot_function(
     ft1 = ca.vertcat(*[ca.dot(t1[3 * i : 3 * i + 3], f[3 * i : 3 * i + 3]) for i in range(nf)])
     ft2 = ca.vertcat(*[ca.dot(t2[3 * i : 3 * i + 3], f[3 * i : 3 * i + 3]) for i in range(nf)])
     if options.friction == "pyramid":
-        m_in = mu / np.sqrt(2.0)
+        m_in = mu / ca.sqrt(2.0)
         cone = ca.vertcat(*[ca.vertcat(m_in * fn[i] - ft1[i], m_in * fn[i] + ft1[i],
                                        m_in * fn[i] - ft2[i], m_in * fn[i] + ft2[i])
                             for i in range(nf)])  # fmt: skip
@@ -117,7 +124,10 @@ def knot_function(
         cone = mu**2 * fn**2 - ft1**2 - ft2**2
     polygon = ca.mtimes(ca.reshape(edges, MAX_EDGES, 2), com[:2])
     foot_z = feet[2::3]
-    ground = ca.vertcat(*[height(feet[3 * i : 3 * i + 2]) for i in range(nf)])
+    per = ground.per_point
+    under = ca.vertcat(
+        *[ground.height(feet[3 * i : 3 * i + 2], t[per * i : per * (i + 1)]) for i in range(nf)]
+    )
     rows = ca.vertcat(
         tau[:6] / weight,
         tau[6:] / ca.DM(np.asarray(robot.tau_max)),
@@ -126,52 +136,94 @@ def knot_function(
         fn,
         cone,
         polygon,
-        foot_z - ground,
+        foot_z - under,
         foot_z,
     )
     wts = options.weights
     v_lim = ca.DM(np.asarray(robot.v_max) * options.velocity_scale)
     q_nom = ca.DM(robot.standing_configuration()[7:])
-    swing_err = ca.reshape(feet - swing_ref, 3, nf)
-    stance_speed = ca.reshape(foot_vel, 3, nf)
-    costs = ca.vertcat(
-        wts.torque * ca.sumsqr(tau[6:] / ca.DM(np.asarray(robot.tau_max))),
-        wts.joint_velocity * ca.sumsqr(v[6:] / v_lim),
-        wts.acceleration * ca.sumsqr(a),
-        wts.posture * ca.sumsqr(q[7:] - q_nom),
-        wts.body_level * ca.sumsqr(q[3:5]),
-        wts.body_tracking * ca.sumsqr(delta[:6]),
-        wts.stance_velocity * ca.dot(stance_mask, ca.sum1(stance_speed**2).T),
-        wts.swing_tracking * ca.dot(swing_mask, ca.sum1(swing_err**2).T),
-    )
-    return ca.Function("knot", [w, p], [rows, costs], ["w", "p"], ["rows", "costs"])
+    per_foot = lambda mask: ca.vec(ca.repmat(mask.T, 3, 1))  # noqa: E731 - 0/1 mask per row
+    # each cost term is ||r||² of its residual r (masks are 0 or 1, so mask² = mask)
+    residuals = [
+        np.sqrt(wts.torque) * tau[6:] / ca.DM(np.asarray(robot.tau_max)),
+        np.sqrt(wts.joint_velocity) * v[6:] / v_lim,
+        np.sqrt(wts.acceleration) * a,
+        np.sqrt(wts.posture) * (q[7:] - q_nom),
+        np.sqrt(wts.body_level) * q[3:5],
+        np.sqrt(wts.body_tracking) * delta[:6],
+        np.sqrt(wts.stance_velocity) * per_foot(stance_mask) * foot_vel,
+        np.sqrt(wts.swing_tracking) * per_foot(swing_mask) * (feet - swing_ref),
+    ]
+    costs = ca.vertcat(*[ca.sumsqr(r) for r in residuals])
+    return ca.Function(
+        "knot", [w, p, t], [rows, costs, ca.vertcat(*residuals)],
+        ["w", "p", "t"], ["rows", "costs", "residuals"],
+    )  # fmt: skip
+
+
+def knot_points_function(robot: Any, twin: Any) -> ca.Function:
+    """``(w_k, p_k) -> xy [2 nf]``: where the feet are at a knot (the terrain data's points)."""
+    nq, nv = robot.nq, robot.nv
+    nf = len(robot.leg_names)
+    w = ca.SX.sym("w", 3 * nv + 3 * nf)
+    p = ca.SX.sym("p", knot_parameter_size(nq, nf))
+    feet = twin.foot_positions(from_chart(p[:nq], w[:nv]))
+    return ca.Function("knot_points", [w, p], [ca.vec(feet[:2, :])], ["w", "p"], ["xy"])
+
+
+def interval_points_function(robot: Any, twin: Any, options: TrajoptOptions) -> ca.Function:
+    """``(w_k, p) -> xy [2 nf × swing_samples]``: the feet at the interval's clearance samples."""
+    nq, nv = robot.nq, robot.nv
+    nf = len(robot.leg_names)
+    w0 = ca.SX.sym("w0", 3 * nv + 3 * nf)
+    p = ca.SX.sym("p", 2 * nq + 1)
+    points = [feet[:2, :] for feet in _sample_feet(twin, w0, p, nq, nv, options.swing_samples)]
+    xy = ca.vertcat(*[ca.vec(f) for f in points]) if points else ca.SX(0, 1)
+    return ca.Function("interval_points", [w0, p], [xy], ["w0", "p"], ["xy"])
+
+
+def _sample_feet(twin: Any, w0: Any, p: Any, nq: int, nv: int, m: int) -> list[Any]:
+    """Foot positions ``[3, nf]`` at the ``m`` clearance samples inside the interval."""
+    q0 = from_chart(p[:nq], w0[:nv])
+    v0, a0, dt = w0[nv : 2 * nv], w0[2 * nv : 3 * nv], p[2 * nq]
+    out = []
+    for j in range(m):
+        s = dt * (j + 1) / (m + 1)
+        out.append(twin.foot_positions(twin.integrate(q0, v0 * s + 0.5 * a0 * s * s)))
+    return out
 
 
 def interval_function(
-    robot: Any, twin: Any, height: ca.Function, options: TrajoptOptions
+    robot: Any, twin: Any, ground: Ground, options: TrajoptOptions
 ) -> ca.Function:
-    """``(w_k, w_k+1, p) -> (rows, force_rate)`` of one interval; ``p = [q_ref_k, q_ref_k+1, dt]``.
+    """``(w_k, w_k+1, p, t) -> (rows, force_rate, residual)`` of one interval.
 
-    Rows: ``integration_q`` (``δ_{k+1}`` minus the chart of ``integrate(q_k, v Δt + a Δt²/2)``),
-    ``integration_v``, then the foot heights above the terrain at ``swing_samples`` equally
-    spaced instants inside the interval (by the same integration rule).
+    ``p = [q_ref_k, q_ref_k+1, dt]``; ``t`` the terrain data at the clearance samples (sample
+    major, then foot). Rows: ``integration_q`` (``δ_{k+1}`` minus the chart of
+    ``integrate(q_k, v Δt + a Δt²/2)``), ``integration_v``, then the foot heights above the
+    terrain at ``swing_samples`` equally spaced instants inside the interval (by the same
+    integration rule). ``force_rate`` is ``||residual||²``.
     """
     nq, nv = robot.nq, robot.nv
     nf = len(robot.leg_names)
     nw = 3 * nv + 3 * nf
     w0, w1 = ca.SX.sym("w0", nw), ca.SX.sym("w1", nw)
     p = ca.SX.sym("p", 2 * nq + 1)
+    m, per = options.swing_samples, ground.per_point
+    t = ca.SX.sym("t", per * nf * m)
     q_ref0, q_ref1, dt = p[:nq], p[nq : 2 * nq], p[2 * nq]
     delta0, v0, a0, f0 = w0[:nv], w0[nv : 2 * nv], w0[2 * nv : 3 * nv], w0[3 * nv :]
     delta1, v1, f1 = w1[:nv], w1[nv : 2 * nv], w1[3 * nv :]
     q0 = from_chart(q_ref0, delta0)
     q1_pred = twin.integrate(q0, v0 * dt + 0.5 * a0 * dt * dt)
     samples = []
-    m = options.swing_samples
-    for j in range(m):
-        s = dt * (j + 1) / (m + 1)
-        feet = twin.foot_positions(twin.integrate(q0, v0 * s + 0.5 * a0 * s * s))
-        samples += [feet[2, i] - height(feet[:2, i]) for i in range(nf)]
+    for j, feet in enumerate(_sample_feet(twin, w0, p, nq, nv, m)):
+        for i in range(nf):
+            data = t[per * (j * nf + i) : per * (j * nf + i + 1)]
+            samples.append(feet[2, i] - ground.height(feet[:2, i], data))
     rows = ca.vertcat(delta1 - to_chart(q_ref1, q1_pred), v1 - v0 - a0 * dt, *samples)
-    rate = options.weights.force_rate * ca.sumsqr((f1 - f0) / dt) * dt
-    return ca.Function("interval", [w0, w1, p], [rows, rate], ["w0", "w1", "p"], ["rows", "rate"])
+    residual = np.sqrt(options.weights.force_rate) * (f1 - f0) / ca.sqrt(dt)
+    return ca.Function(
+        "interval", [w0, w1, p, t], [rows, ca.sumsqr(residual), residual],
+        ["w0", "w1", "p", "t"], ["rows", "rate", "residual"],
+    )  # fmt: skip

@@ -27,7 +27,7 @@ Constraints (named blocks, see :mod:`hexopt.trajopt.constraints`; rows per knot 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
@@ -37,11 +37,12 @@ from numpy.typing import NDArray
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt import blocks as blocks_
 from hexopt.trajopt.constraints import RowInfo
-from hexopt.trajopt.derivatives import structured_derivatives
+from hexopt.trajopt.derivatives import Assembly
 from hexopt.trajopt.guess import InitialGuess
+from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
-from hexopt.trajopt.stage import COST_NAMES, KnotRows, interval_function, knot_function
+from hexopt.trajopt.stage import COST_NAMES, KnotRows
 
 GRAVITY = 9.81
 
@@ -51,7 +52,8 @@ class WalkingNLP:
     """The transcribed NLP and what is needed to decode and diagnose its solution.
 
     Attributes:
-        nlp: ``{"x", "f", "g"}`` for :func:`casadi.nlpsol`.
+        nlp: ``{"x", "f", "g"}`` for :func:`casadi.nlpsol`, from the SX kernels (CasADi can
+            differentiate it: the reference for back-ends without custom derivatives).
         w0, lbw, ubw: Initial guess and variable bounds.
         lbg, ubg: Constraint bounds.
         rows: One :class:`RowInfo` per constraint row; var_rows: one per variable.
@@ -60,8 +62,12 @@ class WalkingNLP:
         q_ref: ``[N, nq]`` chart references.
         cost_names: Names of the cost terms, in ``outputs`` order.
         stage_size: Variables per knot.
-        derivatives: ``grad_f``, ``jac_g``, ``hess_lag`` assembled per knot (or None: CasADi's
-            automatic derivatives of the whole NLP).
+        derivatives: ``grad_f``, ``jac_g`` and (unless limited-memory) ``hess_lag`` assembled
+            per knot from the kernels of the ``kernels`` option (or None: CasADi's automatic
+            derivatives of the whole NLP).
+        evaluated: ``{"x", "f", "g"}`` from the same kernels as ``derivatives`` (compiled
+            ones cannot be expanded or differentiated by CasADi); None with ``derivatives``.
+        compile_times: Compiler wall time per kernel built for this NLP [s].
         path_rows: Number of path (non-gap) rows of each knot, for fatrop's stage structure.
         nv: Tangent-space dimension (the state of a knot is ``[δ, v]``, ``2 nv``).
 
@@ -80,6 +86,8 @@ class WalkingNLP:
     cost_names: tuple[str, ...]
     stage_size: int
     derivatives: dict[str, ca.Function] | None = None
+    evaluated: dict[str, Any] | None = None
+    compile_times: dict[str, float] = field(default_factory=dict)
     path_rows: tuple[int, ...] = ()
     nv: int = 0
 
@@ -115,16 +123,11 @@ def build_nlp(
     nf, n = len(legs), schedule.n
     weight = robot.mass * GRAVITY
     height = terrain.casadi_interpolant("bspline")
-    knot_fn = knot_function(robot, twin, height, options, mu)
-    interval_fn = interval_function(robot, twin, height, options)
     nw = 3 * nv + 3 * nf
-
     w = ca.MX.sym("w", nw * n)
     W = ca.reshape(w, nw, n)
-    P = blocks_.knot_parameters(robot, terrain, schedule, guess)
+    P = blocks_.knot_parameters(robot, terrain, schedule, guess, mu)
     PI = np.vstack([guess.q[:-1].T, guess.q[1:].T, schedule.dt[None, :]])
-    G_knot, C_knot = knot_fn.map(n)(W, ca.DM(P))
-    G_int, C_rate = interval_fn.map(n - 1)(W[:, :-1], W[:, 1:], ca.DM(PI))
 
     layout = KnotRows(nf, nj, options.friction == "pyramid")
     rows_k = blocks_.knot_row_bounds(layout, robot, schedule, options, weight, mu)
@@ -151,22 +154,24 @@ def build_nlp(
             lbg.append(lo)
             ubg.append(up)
             rows.append(info)
-    g_all = ca.vertcat(ca.vec(G_knot), ca.vec(G_int))
-    g = g_all[index]
-
-    knot_costs = ca.sum2(C_knot) / n
     # fatrop needs a stage-wise Hessian; the force-rate term couples u_k and u_k+1: dropped there
     rate_weight = 0.0 if options.solver == "fatrop" else 1.0 / float(schedule.t[-1] - schedule.t[0])
-    rate = ca.sum2(C_rate) * rate_weight
-    cost_vector = ca.vertcat(knot_costs, rate)
-    objective = ca.sum1(cost_vector)
 
+    def assembly(kernels: Any) -> Assembly:
+        return Assembly(kernels, height, P, PI, index, 1.0 / n, rate_weight)
+
+    symbolic = symbolic_kernels(robot, twin, terrain, options)
+    reference = assembly(symbolic)
+    g, objective, cost_vector = reference.values(W)
     lbw, ubw, w0, var_rows = blocks_.variable_bounds(robot, schedule, guess, weight, options)
-    derivatives = None
+    derivatives, evaluated, compile_times = None, None, {}
     if options.structured_derivatives:
-        derivatives = structured_derivatives(
-            knot_fn, interval_fn, P, PI, index, 1.0 / n, rate_weight
-        )
+        compiled = options.kernels == "compiled"
+        fast = assembly(compile_kernels(symbolic) if compiled else symbolic)
+        derivatives = fast.derivative_functions()
+        g_fast, f_fast, _ = fast.values(W)
+        evaluated = {"x": w, "f": f_fast, "g": g_fast}
+        compile_times = fast.kernels.compile_times
     outputs = _outputs_function(robot, twin, w, W, guess, weight, cost_vector, options)
     return WalkingNLP(
         nlp={"x": w, "f": objective, "g": g},
@@ -182,6 +187,8 @@ def build_nlp(
         cost_names=COST_NAMES,
         stage_size=nw,
         derivatives=derivatives,
+        evaluated=evaluated,
+        compile_times=compile_times,
         path_rows=tuple(stage_rows),
         nv=nv,
     )
