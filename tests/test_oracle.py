@@ -54,25 +54,81 @@ def test_obvious_bad_patches_are_bad(name):
 
 
 def test_each_bad_patch_fails_for_the_physical_reason():
-    """Slopes slip, narrow deep holes get the foot stuck, peaks stand the foot above the ground."""
+    """Slopes slip; narrow deep holes and peaks leave the foot's core unsupported."""
     stack = np.stack([BAD["steep slope 30°"], BAD["narrow deep hole"], BAD["peak"]])
     result = evaluate_patches(stack, RES)
-    assert result.slip[0] > 1 and result.stuck[0] < 1 and result.peak[0] < 1
-    assert result.stuck[1] > 1 and result.slip[1] < 1
-    assert result.peak[2] > 1 and result.sinkage[2] < 0
-
-
-def test_small_indentation_is_preferred_to_flat_ground():
-    """A shallow indentation holds the foot sideways, so it costs less than flat ground."""
-    costs = oracle_cost(np.stack([FLAT, GOOD["shallow indentation"], GOOD["smooth bowl"]]), RES)
-    assert costs[1] < costs[0] and costs[2] < costs[0]
+    assert result.slip[0] > 1 and result.unsupported[0] < 1 and result.rim[0] < 1
+    assert result.unsupported[1] > 1 and result.slip[1] < 1
+    assert result.unsupported[2] > 1
 
 
 def test_wide_shallow_hole_does_not_trap_the_foot_but_a_narrow_deep_one_does():
-    """The stuck risk needs a hole narrower than the foot and deeper than stuck_depth."""
+    """The support risk needs a hole narrower than the foot and deeper than support_depth."""
     wide = np.where(R < 0.045, -0.03, 0.0)
     result = evaluate_patches(np.stack([wide, BAD["narrow deep hole"]]), RES)
-    assert result.stuck[0] < 1 < result.stuck[1]
+    assert result.unsupported[0] < 1 < result.unsupported[1]
+
+
+# Known answers of the issue, on 21 x 21 patches (the default model's window) of exact
+# shapes sampled at 1 cm; the Snake Monster's foot (r = 2.54 cm) with the default 1 cm margin.
+_W = (np.arange(21) - 10) * RES
+WY, WX = np.meshgrid(_W, _W, indexing="ij")
+FOOT_DIAMETER = 2 * OracleConfig().foot_radius
+
+
+def _stone(size: float, drop: float = 0.2, cx: float = 0.0) -> np.ndarray:
+    on = (np.abs(WX - cx) <= size / 2) & (np.abs(WY) <= size / 2)
+    return np.where(on, 0.0, -drop)
+
+
+KNOWN = {
+    "centre of an isolated stone 2x the foot diameter": (_stone(2 * FOOT_DIAMETER), 1),
+    "3 cm from a trench edge on solid ground": (np.where((WX > 0.03) & (WX < 0.15), -0.25, 0), 1),
+    "flat plateau wider than the foot": (np.where(np.hypot(WX, WY) < 0.06, 0.0, -0.1), 1),
+    "floor of a 12 cm trench": (np.where(np.abs(WX) < 0.06, -0.25, 0.0), -1),
+    "floor of a 16 cm trench": (np.where(np.abs(WX) < 0.08, -0.25, 0.0), -1),
+    "floor of a 12 cm trench, 3 cm from its wall": (
+        np.where((WX > -0.03) & (WX < 0.09), -0.25, 0.0),
+        -1,
+    ),
+    "floor of the pit of a missing stone": (
+        np.where((np.abs(WX) < 0.08) & (np.abs(WY) < 0.08), -0.2, 0.0),
+        -1,
+    ),
+    "slit of 3 cm between two stones": (np.where(np.abs(WX) < 0.015, -0.2, 0.0), -1),
+    "stone edge 0.5 cm away (within the margin)": (np.where(WX < 0.005, 0.0, -0.2), -1),
+    "stone edge 1 cm away (at the margin)": (np.where(WX < 0.01, 0.0, -0.2), -1),
+}
+
+
+@pytest.mark.parametrize("name", KNOWN)
+def test_known_answers_of_the_foot(name):
+    """Plateaus wider than the foot are good; hole floors, slits and edges within the margin bad."""
+    patch, label = KNOWN[name]
+    assert oracle_labels(patch, RES)[0] == label
+
+
+def test_trench_floor_is_bad_for_the_rim_and_a_wall_on_one_side_is_not():
+    """A trench floor fails the rim test; the foot of a stair riser 4 cm away passes it."""
+    trench = np.where(np.abs(WX) < 0.06, -0.25, 0.0)
+    riser = np.where(WX > 0.04, 0.06, 0.0)
+    result = evaluate_patches(np.stack([trench, riser]), RES)
+    assert result.rim[0] > 1 and result.unsupported[0] < 1
+    assert result.rim[1] == 0 and result.label[1] == 1
+
+
+def test_margin_is_configurable_and_widens_the_bad_band_at_edges():
+    """With a larger placement error, a cell further from a stone edge becomes bad."""
+    edge = np.where(WX < 0.025, 0.0, -0.2)
+    assert oracle_labels(edge, RES)[0] == 1
+    assert oracle_labels(edge, RES, OracleConfig(placement_error=0.02))[0] == -1
+
+
+def test_a_trench_floor_wider_than_the_window_is_reachable():
+    """Without walls within clearance_radius the rim test has nothing to object to."""
+    trench = np.where(np.abs(WX) < 0.06, -0.25, 0.0)
+    config = OracleConfig(clearance_radius=0.05)
+    assert evaluate_patches(trench, RES, config).rim[0] == 0
 
 
 def test_cost_is_half_exactly_at_the_label_boundary():
@@ -149,6 +205,8 @@ def test_bad_config_and_bad_patches_raise_clear_errors():
         OracleConfig(mu=-1.0)
     with pytest.raises(ConfigError, match="friction_safety"):
         OracleConfig(friction_safety=0.5)
+    with pytest.raises(ConfigError, match="shank_angle"):
+        OracleConfig(shank_angle=2.0)
     with pytest.raises(TerrainError, match="odd"):
         evaluate_patches(np.zeros((3, 10, 10)), RES)
     with pytest.raises(TerrainError, match="NaN"):

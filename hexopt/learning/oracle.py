@@ -1,42 +1,50 @@
-r"""The expert oracle: a physical rule judging a height patch as a foothold for a spherical foot.
+r"""The expert oracle: can the robot's foot stand with its centre at this cell?
 
 The founding report had a human expert label 11 × 11 patches good (+1) or bad (−1). The oracle
-replaces the expert by a deterministic, documented rule about a rigid sphere of radius ``r``
-(the robot's foot) with Coulomb friction ``μ`` resting on the patch around its centre cell.
-Heights between grid points are bilinear (as in :class:`~hexopt.terrain.HeightMap`); the patch is
-oversampled bilinearly before the contact geometry is computed.
+replaces the expert by a deterministic, documented rule about the robot's **foot**: a rigid
+sphere of radius ``r`` with Coulomb friction ``μ`` (both from the robot description, see
+:func:`robot_oracle_config`), commanded to land with its centre above the patch's centre cell
+but landing anywhere within the **placement error** ``e`` of it (default 1 cm, configurable:
+``OracleConfig(placement_error=...)``). Heights between grid points are bilinear (as in
+:class:`~hexopt.terrain.HeightMap`); the patch is oversampled bilinearly first.
 
-The rule combines three risks, each dimensionless with 1 at the good/bad boundary:
+The foot is judged at the commanded placement and at 8 placements a distance ``e`` around it.
+At each, the sphere is lowered onto the terrain and rests at the lowest height where it touches,
 
-1. **Slip** (slopes, step edges, domes and peaks). The sphere is lowered onto the terrain at the
-   commanded foothold and at 8 placements a distance ``placement_error`` around it (the foot never
-   lands exactly where planned). It rests at the lowest height where it touches the surface,
+.. math:: z_c = \max_k \; h_k + \sqrt{r^2 - d_k^2},
 
-   .. math:: z_c = \max_k \; h_k + \sqrt{r^2 - d_k^2},
+over the surface points ``k`` within horizontal distance ``d_k < r``. The contact normal ``n``
+is the mean of the unit normals ``(c - p_k) / r`` of the points touching within
+``contact_tolerance``, weighted by ``1 − gap_k / contact_tolerance``. Three risks follow, each
+dimensionless with 1 at the good/bad boundary:
 
-   over the surface points ``k`` within horizontal distance ``d_k < r``. The contact normal is the
-   mean of the unit normals ``(c - p_k) / r`` of the points touching within ``contact_tolerance``,
-   weighted by ``1 − gap_k / contact_tolerance`` (several contacts around the foot, as in a
-   groove, cancel sideways; the weights make the normal continuous in the heights). A perturbed
-   placement whose normal leans back towards the foothold is self-centring (the foot slides to
-   the foothold) and does not count. The foot must hold a force
-   inclined by up to ``β = atan(lateral_load_ratio)`` from the vertical (walking loads); with a
-   normal at angle ``θ`` from the vertical it stays put if ``tan(θ + β) ≤ μ / friction_safety``.
-   The slip risk is the worst ``tan(θ + β) / (μ / friction_safety)`` over the placements.
-2. **Stuck** (holes narrower than the foot but deep). The surroundings of the foot are the plane
-   fitted (least squares) to the patch points outside the foot's radius. Under the foot's core
-   (``d ≤ r/2``) the terrain drops below that plane by ``a`` and below the resting sphere by
-   ``g``; the foot bridges a hole it can wedge into when both are large. The stuck risk is
-   ``min(a, g) / stuck_depth``.
-3. **Peak** (standing on a bump). The sinkage ``s = r − dist(c, plane)`` is how far the sphere
-   sits into the surrounding plane (0 on a plane, > 0 in an indentation, < 0 on a bump). The peak
-   risk is ``−s / peak_height``.
+1. **Slip** (slopes, edges, domes). The foot must hold a force inclined by up to
+   ``β = atan(lateral_load_ratio)`` from the vertical (walking loads); with a normal at angle
+   ``θ`` from the vertical it stays put if ``tan(θ + β) ≤ μ / friction_safety``. A perturbed
+   placement whose normal leans back towards the commanded one is self-centring (the foot
+   slides there) and does not count. Risk: the worst ``tan(θ + β) / (μ / friction_safety)``.
+2. **Unsupported** (stone edges, slits between stones, peaks). Under the foot's core (points
+   within ``r / 2`` of each placement) the ground must stay within ``support_depth`` of the
+   foot's sole, the plane through the contact point ``c − r n`` normal to ``n``: a foot whose
+   core hangs over a drop is on an edge, bridges a slit narrower than the foot, or balances on
+   a peak. Risk: the largest drop below the sole over all placements, per ``support_depth``. A
+   foot centred a distance ``s`` inside a stone edge is unsupported when
+   ``s < e + r / 2`` (≈ 2.3 cm for the Snake Monster), so a stone edge within the margin is bad
+   while a plateau wider than ``2 (e + r / 2)`` has good cells.
+3. **Rim** (floors of holes and trenches the leg cannot reach). The leg comes down to the foot
+   inside a cone about the vertical through the sphere's centre, of half-angle
+   ``shank_angle`` and radius ``r`` at the centre: ground higher than
+   ``z_c + (d − r) / tan(shank_angle)`` at horizontal distance ``d`` (up to
+   ``clearance_radius``) is in the way. The ground around is cut into 8 sectors of 45°; the
+   floor of a hole or trench is walled in on two opposite sides, so the risk is the largest
+   intrusion found in both of two opposite sectors, per ``rim_tolerance``. A wall on one side
+   only (the foot of a stair riser) leaves the leg a way in and does not count. The rule sees
+   as far as the patch reaches: 21 × 21 patches at 1 cm (the default model's) see trench
+   floors up to 16 cm wide, 11 × 11 ones only up to about 8 cm.
 
-**Small indentations are preferred**: a sinkage ``0 < s`` holds the foot sideways by geometry, so
-the lateral load the friction must carry shrinks to ``β' = atan(ρ · (1 − min(s, d_i) / d_i))``
-with ``d_i = indentation_depth`` (for a foot that is not stuck). The risk is
-``R = max(slip, stuck, peak)``; the label is bad (−1) iff ``R > 1``; the continuous cost is
-``R² / (1 + R²)`` in [0, 1), which is 0.5 exactly at the boundary, so ``cost > 0.5 ⇔ bad``.
+The risk is ``R = max(slip, unsupported, rim)``; the label is bad (−1) iff ``R > 1``; the
+continuous cost is ``R² / (1 + R²)`` in [0, 1), which is 0.5 exactly at the boundary, so
+``cost > 0.5 ⇔ bad``. Absolute or relative patch heights give the same answer.
 """
 
 from __future__ import annotations
@@ -52,22 +60,26 @@ from hexopt.errors import ConfigError, TerrainError
 
 SNAKE_MONSTER_FOOT_RADIUS = 0.0254  # [m], Snake Monster's spherical foot
 SNAKE_MONSTER_MU = 0.9  # rubber foot on rock
+N_SECTORS = 8  # sectors of the rim test (opposite pairs: s and s + 4)
 
 
 @dataclass(frozen=True)
 class OracleConfig:
-    """Parameters of the foothold oracle (lengths in metres).
+    """Parameters of the foothold oracle (lengths in metres, angles in radians).
 
     Attributes:
-        foot_radius: Radius of the spherical foot [m].
-        mu: Coulomb friction coefficient of foot on terrain.
+        foot_radius: Radius of the spherical foot [m] (robot description).
+        mu: Coulomb friction coefficient of foot on terrain (robot description).
         friction_safety: Divisor of ``mu`` giving the usable friction (> 1 leaves a margin).
         lateral_load_ratio: Largest lateral/vertical ratio of the foot force while walking.
-        placement_error: Distance [m] of the 8 perturbed placements from the foothold.
+        placement_error: Distance [m] from the commanded foothold within which the foot may
+            land (the 8 perturbed placements); 0 judges the commanded placement only.
         contact_tolerance: Points within this height [m] of touching count as contacts.
-        stuck_depth: Depth [m] of a hole under the foot at which the foot is stuck.
-        peak_height: Height [m] of the foot above its surroundings at which it is on a peak.
-        indentation_depth: Sinkage [m] at which an indentation holds the foot fully sideways.
+        support_depth: Largest drop [m] of the ground below the foot's sole under its core.
+        shank_angle: Half-angle [rad] from the vertical of the cone the leg comes down in.
+        rim_tolerance: Intrusion [m] of the ground into that cone, on two opposite sides, at
+            which the foot is in a hole the leg cannot reach.
+        clearance_radius: How far [m] from the foot the rim test looks (within the patch).
         oversample: Bilinear oversampling factor of the patch (1 = grid points only).
 
     """
@@ -78,20 +90,23 @@ class OracleConfig:
     lateral_load_ratio: float = 0.25
     placement_error: float = 0.01
     contact_tolerance: float = 0.001
-    stuck_depth: float = 0.01
-    peak_height: float = 0.01
-    indentation_depth: float = 0.004
+    support_depth: float = 0.01
+    shank_angle: float = 0.7
+    rim_tolerance: float = 0.01
+    clearance_radius: float = 0.10
     oversample: int = 3
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if not np.isfinite(value):
+            if isinstance(value, bool) or not np.isfinite(value):
                 raise ConfigError(f.name, value, "must be a finite number")
-        positive = ("foot_radius", "mu", "contact_tolerance", "stuck_depth", "peak_height")
-        for name in (*positive, "indentation_depth"):
+        positive = ("foot_radius", "mu", "contact_tolerance", "support_depth", "rim_tolerance")
+        for name in (*positive, "clearance_radius"):
             if getattr(self, name) <= 0:
                 raise ConfigError(name, getattr(self, name), "must be > 0")
+        if not 0 < self.shank_angle < np.pi / 2:
+            raise ConfigError("shank_angle", self.shank_angle, "must be in (0, π/2) rad")
         if self.friction_safety < 1:
             raise ConfigError(
                 "friction_safety", self.friction_safety, "must be ≥ 1", hint="1 = no margin"
@@ -109,6 +124,11 @@ class OracleConfig:
     def usable_mu(self) -> float:
         """Friction coefficient the rule allows itself: ``mu / friction_safety``."""
         return self.mu / self.friction_safety
+
+    @property
+    def max_slope(self) -> float:
+        """Steepest plane [rad] a foot stands on: ``atan(usable_mu) − atan(lateral_load_ratio)``."""
+        return float(np.arctan(self.usable_mu) - np.arctan(self.lateral_load_ratio))
 
     @classmethod
     def for_robot(cls, robot: object, **overrides: float) -> OracleConfig:
@@ -162,18 +182,16 @@ class OracleResult:
         cost: Continuous foothold cost in [0, 1) (0.5 at the good/bad boundary).
         label: +1 good, −1 bad.
         slip: Slip risk (1 = at the friction limit).
-        stuck: Stuck risk (1 = hole of ``stuck_depth`` under the foot).
-        peak: Peak risk (1 = foot ``peak_height`` above its surroundings).
-        sinkage: Sinkage of the foot into the surrounding plane [m] (> 0: indentation).
+        unsupported: Support risk (1 = ground ``support_depth`` below the sole).
+        rim: Rim risk (1 = ground ``rim_tolerance`` inside the leg's cone on opposite sides).
 
     """
 
     cost: NDArray[np.float64]
     label: NDArray[np.int64]
     slip: NDArray[np.float64]
-    stuck: NDArray[np.float64]
-    peak: NDArray[np.float64]
-    sinkage: NDArray[np.float64]
+    unsupported: NDArray[np.float64]
+    rim: NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -185,9 +203,9 @@ class _Geometry:
     ys: NDArray[np.float64]
     placements: NDArray[np.float64]  # [P, 2]
     discs: tuple[tuple[NDArray[np.int64], NDArray[np.float64]], ...]  # per placement: idx, d²
-    core: NDArray[np.int64]  # points with d ≤ r/2 of the nominal placement
-    plane_fit: NDArray[np.float64]  # [3, n_out]: least-squares plane from outside points
-    outside: NDArray[np.int64]
+    cores: tuple[NDArray[np.int64], ...]  # per placement: points within r/2
+    rim_sectors: tuple[NDArray[np.int64], ...]  # per sector: grid cells with r < d ≤ clearance
+    rim_rise: tuple[NDArray[np.float64], ...]  # per sector: cone height above the centre there
 
 
 def _upsample_matrix(size: int, factor: int) -> NDArray[np.float64]:
@@ -213,18 +231,21 @@ def _geometry(size: int, resolution: float, config: OracleConfig) -> _Geometry:
     angles = np.arange(8) * np.pi / 4
     ring = e * np.stack([np.cos(angles), np.sin(angles)], axis=1)
     placements = np.vstack([[0.0, 0.0], ring]) if e > 0 else np.zeros((1, 2))
-    discs = []
+    discs, cores = [], []
     for px, py in placements:
         d2 = (xs - px) ** 2 + (ys - py) ** 2
         idx = np.flatnonzero(d2 < r * r)
         discs.append((idx, d2[idx]))
-    d2_centre = xs**2 + ys**2
-    core = np.flatnonzero(d2_centre <= (r / 2) ** 2)
-    outside = np.flatnonzero(d2_centre > r * r)
-    design = np.stack([xs[outside], ys[outside], np.ones(outside.size)], axis=1)
-    return _Geometry(
-        upsample, xs, ys, placements, tuple(discs), core, np.linalg.pinv(design), outside
-    )
+        cores.append(np.flatnonzero(d2 <= (r / 2) ** 2))
+    # The rim test runs on the grid points themselves (no oversampling needed for walls).
+    grid = (np.arange(size) - size // 2) * resolution
+    gy, gx = (c.ravel() for c in np.meshgrid(grid, grid, indexing="ij"))
+    d_grid = np.hypot(gx, gy)
+    sector = np.round(np.arctan2(gy, gx) / (2 * np.pi / N_SECTORS)).astype(int) % N_SECTORS
+    around = (d_grid > r) & (d_grid <= config.clearance_radius)
+    sectors = tuple(np.flatnonzero(around & (sector == s)) for s in range(N_SECTORS))
+    rises = tuple((d_grid[idx] - r) / np.tan(config.shank_angle) for idx in sectors)
+    return _Geometry(upsample, xs, ys, placements, tuple(discs), tuple(cores), sectors, rises)
 
 
 def _check_patches(patches: ArrayLike, resolution: float, config: OracleConfig) -> np.ndarray:
@@ -261,47 +282,64 @@ def _check_patches(patches: ArrayLike, resolution: float, config: OracleConfig) 
     return array
 
 
+def _rest(
+    up: np.ndarray, geo: _Geometry, p: int, r: float, tolerance: float
+) -> tuple[np.ndarray, ...]:
+    """Resting height ``z_c`` [n] and unnormalised contact normal of placement ``p``."""
+    (px, py), (idx, d2) = geo.placements[p], geo.discs[p]
+    touch = up[:, idx] + np.sqrt(r * r - d2)  # centre height if the sphere touched point k
+    zc = touch.max(axis=1)
+    weight = np.clip(1.0 - (zc[:, None] - touch) / tolerance, 0.0, None)
+    nx = (weight * (px - geo.xs[idx])).sum(axis=1)
+    ny = (weight * (py - geo.ys[idx])).sum(axis=1)
+    nz = (weight * (zc[:, None] - up[:, idx])).sum(axis=1)
+    return zc, nx, ny, nz
+
+
 def _risk_chunk(
     patches: np.ndarray, geo: _Geometry, config: OracleConfig
 ) -> tuple[np.ndarray, ...]:
     n = patches.shape[0]
-    up = np.einsum("ai,nij,bj->nab", geo.upsample, patches, geo.upsample).reshape(n, -1)
+    up = (geo.upsample @ patches @ geo.upsample.T).reshape(n, -1)
     r = config.foot_radius
-    # Surroundings: plane z = a x + b y + c fitted to the points outside the foot.
-    coef = up[:, geo.outside] @ geo.plane_fit.T  # [n, 3]
-    tilt = 1.0 / np.sqrt(1.0 + coef[:, 0] ** 2 + coef[:, 1] ** 2)  # cos of the plane's slope
-    slip = np.zeros(n)
-    sinkage = np.zeros(n)
-    stuck = np.zeros(n)
-    for p, ((px, py), (idx, d2)) in enumerate(zip(geo.placements, geo.discs)):
-        lift = np.sqrt(r * r - d2)  # height of the sphere centre above a touching point
-        touch = up[:, idx] + lift  # [n, k] centre height if the sphere touched point k
-        zc = touch.max(axis=1)
-        weight = np.clip(1.0 - (zc[:, None] - touch) / config.contact_tolerance, 0.0, None)
-        nx = (weight * (px - geo.xs[idx])).sum(axis=1)
-        ny = (weight * (py - geo.ys[idx])).sum(axis=1)
-        nz = (weight * (zc[:, None] - up[:, idx])).sum(axis=1)
-        tan_theta = np.hypot(nx, ny) / np.maximum(nz, 1e-12)
+    beta = np.arctan(config.lateral_load_ratio)
+    slip, drop = np.zeros(n), np.full(n, -np.inf)
+    centre_height = np.zeros(n)
+    for p, (px, py) in enumerate(geo.placements):
+        zc, nx, ny, nz = _rest(up, geo, p, r, config.contact_tolerance)
+        norm = np.sqrt(nx * nx + ny * ny + nz * nz)
+        ux, uy, uz = nx / norm, ny / norm, np.maximum(nz / norm, 1e-9)
+        theta = np.arctan(np.hypot(nx, ny) / np.maximum(nz, 1e-12))
         if p == 0:
-            sinkage = r - (zc - coef[:, 2]) * tilt
-            below_plane = (coef[:, 2:3] + geo.xs[geo.core] * coef[:, :1]) + (
-                geo.ys[geo.core] * coef[:, 1:2]
-            )
-            depth_a = (below_plane - up[:, geo.core]).max(axis=1)
-            lower = zc[:, None] - np.sqrt(r * r - geo.xs[geo.core] ** 2 - geo.ys[geo.core] ** 2)
-            depth_g = (lower - up[:, geo.core]).max(axis=1)
-            stuck = np.clip(np.minimum(depth_a, depth_g), 0.0, None) / config.stuck_depth
-            hold = np.clip(sinkage / config.indentation_depth, 0.0, 1.0) * (stuck <= 1.0)
-            beta = np.arctan(config.lateral_load_ratio * (1.0 - hold))
-        theta = np.arctan(tan_theta)
-        if p > 0:
+            centre_height = zc
+        else:
             # A perturbed foot pushed back towards the foothold slides there: self-centring.
             back = nx * px + ny * py < -0.5 * np.hypot(nx, ny) * np.hypot(px, py)
             theta = np.where(back, 0.0, theta)
         required = np.tan(np.minimum(theta + beta, np.pi / 2 - 1e-6))
         slip = np.maximum(slip, required / config.usable_mu)
-    peak = np.clip(-sinkage, 0.0, None) / config.peak_height
-    return slip, stuck, peak, sinkage
+        # The sole: plane through the contact point c − r·u, normal to u.
+        core = geo.cores[p]
+        cx, cy, cz = px - r * ux, py - r * uy, zc - r * uz
+        sole = (
+            cz[:, None]
+            - (
+                ux[:, None] * (geo.xs[core][None] - cx[:, None])
+                + uy[:, None] * (geo.ys[core][None] - cy[:, None])
+            )
+            / uz[:, None]
+        )
+        drop = np.maximum(drop, (sole - up[:, core]).max(axis=1))
+    unsupported = np.clip(drop, 0.0, None) / config.support_depth
+    flat = patches.reshape(n, -1)
+    per_sector = np.full((n, N_SECTORS), -np.inf)
+    for s, (idx, rise) in enumerate(zip(geo.rim_sectors, geo.rim_rise)):
+        if idx.size:
+            per_sector[:, s] = (flat[:, idx] - rise[None]).max(axis=1) - centre_height
+    half = N_SECTORS // 2
+    walled = np.minimum(per_sector[:, :half], per_sector[:, half:]).max(axis=1)
+    rim = np.clip(walled, 0.0, None) / config.rim_tolerance
+    return slip, unsupported, rim
 
 
 def evaluate_patches(
@@ -309,7 +347,7 @@ def evaluate_patches(
     resolution: float,
     config: OracleConfig | None = None,
     *,
-    chunk: int = 2048,
+    chunk: int = 512,
 ) -> OracleResult:
     """Judge ``N`` height patches as footholds for the spherical foot.
 
@@ -331,14 +369,16 @@ def evaluate_patches(
     config = config or OracleConfig()
     array = _check_patches(patches, float(resolution), config)
     geo = _geometry(array.shape[1], float(resolution), config)
+    centre = array.shape[1] // 2
+    array = array - array[:, centre : centre + 1, centre : centre + 1]
     parts = [
         _risk_chunk(array[i : i + chunk], geo, config) for i in range(0, array.shape[0], chunk)
     ]
-    slip, stuck, peak, sinkage = (np.concatenate(p) for p in zip(*parts))
-    risk = np.maximum(np.maximum(slip, stuck), peak)
+    slip, unsupported, rim = (np.concatenate(p) for p in zip(*parts))
+    risk = np.maximum(np.maximum(slip, unsupported), rim)
     cost = risk**2 / (1.0 + risk**2)
     label = np.where(risk > 1.0, -1, 1).astype(np.int64)
-    return OracleResult(cost, label, slip, stuck, peak, sinkage)
+    return OracleResult(cost, label, slip, unsupported, rim)
 
 
 def oracle_cost(
