@@ -172,3 +172,13 @@ class VerificationError(HexoptError):
     def __init__(self, message: str, *, report: Any = None, hint: str | None = None) -> None:
         super().__init__(message, hint=hint)
         self.report = report
+
+
+class SimulationFailedError(HexoptError):
+    """A trajectory replayed in MuJoCo fell or left the bounds it must walk within."""
+
+    exit_code = 6
+
+    def __init__(self, message: str, *, metrics: Any = None, hint: str | None = None) -> None:
+        super().__init__(message, hint=hint)
+        self.metrics = metrics

@@ -1,0 +1,99 @@
+"""A :class:`~hexopt.terrain.HeightMap` as a MuJoCo height field, and whether it can be one.
+
+MuJoCo's height field has one elevation sample per map node, on the same extent and resolution
+(``nrow = ny`` rows along y from ``y_min``, ``ncol = nx`` columns along x from ``x_min``), stored
+as float32 fractions of the height range. Between nodes MuJoCo triangulates each cell while
+hexopt plans on the bilinear surface: the two agree at the nodes and differ inside a cell by
+at most half the cell's twist ``|h00 + h11 − h10 − h01| / 2`` (at its centre).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexopt.errors import TerrainError
+from hexopt.sim.options import SimOptions
+from hexopt.terrain.heightmap import HeightMap
+
+MIN_RANGE = 1e-6  # [m] elevation range of a flat map (MuJoCo needs a positive size[2])
+
+
+@dataclass(frozen=True)
+class HeightFieldData:
+    """What MuJoCo needs for a height field geom.
+
+    Attributes:
+        nrow: Samples along y.
+        ncol: Samples along x.
+        size: MuJoCo ``size``: ``(x half-extent, y half-extent, elevation range, base)`` [m].
+        position: World position of the geom: centre of the map in x, y; lowest height in z [m].
+        elevation: ``[nrow * ncol]`` fractions of the range in [0, 1], row-major, row 0 at y_min.
+
+    """
+
+    nrow: int
+    ncol: int
+    size: tuple[float, float, float, float]
+    position: tuple[float, float, float]
+    elevation: NDArray[np.float32]
+
+
+def bilinear_twist(terrain: HeightMap) -> NDArray[np.float64]:
+    """``[ny-1, nx-1]`` largest bilinear-vs-triangulated height difference in each cell [m]."""
+    h = terrain.heights
+    return 0.5 * np.abs(h[:-1, :-1] + h[1:, 1:] - h[:-1, 1:] - h[1:, :-1])
+
+
+def check_representable(terrain: HeightMap, options: SimOptions) -> None:
+    """Refuse a map MuJoCo's height field cannot represent faithfully.
+
+    Raises:
+        TerrainError: a cell's bilinear and triangulated surfaces differ by more than
+            ``options.max_twist``, or the height range is too large for float32 samples to keep
+            ``options.height_precision``.
+
+    """
+    twist = bilinear_twist(terrain)
+    worst = float(twist.max(initial=0.0))
+    if worst > options.max_twist:
+        iy, ix = np.unravel_index(int(np.argmax(twist)), twist.shape)
+        x, y = terrain.position_of(iy + 0.5, ix + 0.5)
+        raise TerrainError(
+            f"terrain {terrain.name!r} cannot be represented as a MuJoCo height field at "
+            f"{terrain.resolution * 100:g} cm: MuJoCo's triangles and hexopt's bilinear surface "
+            f"differ by {worst * 100:.2f} cm at ({float(x):.3f}, {float(y):.3f}) m "
+            f"(limit {options.max_twist * 100:g} cm, SimOptions.max_twist)",
+            hint="resample the height map at a finer resolution, or smooth it",
+        )
+    span = float(np.ptp(terrain.heights))
+    quantum = span * 2.0**-24
+    if quantum > options.height_precision:
+        raise TerrainError(
+            f"terrain {terrain.name!r} spans {span:g} m of height: MuJoCo's float32 height field "
+            f"would quantise it to {quantum:.2g} m (limit {options.height_precision:g} m)",
+            hint="crop the map or subtract a plane before simulating",
+        )
+
+
+def height_field(terrain: HeightMap, options: SimOptions) -> HeightFieldData:
+    """The MuJoCo height field of ``terrain`` (same extent and resolution).
+
+    Raises:
+        TerrainError: see :func:`check_representable`.
+
+    """
+    check_representable(terrain, options)
+    h = np.asarray(terrain.heights, dtype=float)
+    low = float(h.min())
+    span = max(float(h.max()) - low, MIN_RANGE)
+    x0, x1, y0, y1 = terrain.extent
+    return HeightFieldData(
+        nrow=terrain.ny,
+        ncol=terrain.nx,
+        size=(0.5 * (x1 - x0), 0.5 * (y1 - y0), span, options.terrain_base),
+        position=(0.5 * (x0 + x1), 0.5 * (y0 + y1), low),
+        elevation=((h - low) / span).astype(np.float32).ravel(order="C"),
+    )
