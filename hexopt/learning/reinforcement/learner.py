@@ -1,0 +1,323 @@
+"""The RL learner: episodes on random terrains → value function → terrain cost (a model file).
+
+:func:`learn` runs ``episodes`` episodes (:mod:`.episodes`) in batches of ``parallel``
+environments stepped together (:class:`~hexopt.sim.stepping.StepSimulator`). Episode ``i``
+draws its family and terrain seed from ``numpy.random.default_rng([seed, i])``, so a run is
+reproducible and does not depend on how it was split by interruptions. Every episode of a batch
+uses the value function as it stood before the batch; at the batch's end each episode's
+returns (:mod:`.returns`: goal-directed sums, or discounted wander sums) update the value by
+gradient descent (:meth:`~.value_function.LinearValue.fitted`), in episode order, and the
+terrain value is re-scaled to a cost (:mod:`.extraction`) for the next batch's search.
+
+After each batch the state is written to ``DIR/checkpoint.npz`` (weights, calibration, the
+landed-feet data, the curve); a run started again with the same ``--out`` and settings
+continues from it. At the end: ``DIR/model.json`` (the extracted cost, an L1-LR model file),
+``DIR/curve.csv`` and ``DIR/curve.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.special import expit
+
+from hexopt.errors import ConfigError, InputFileError
+from hexopt.io.atomic import ensure_output_dir, write_npz_atomic
+from hexopt.learning.model import FeatureSpec
+from hexopt.learning.model_io import save_model
+from hexopt.learning.reinforcement.curve import plot_curve, success_rates, write_curve_csv
+from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, EpisodeRecord
+from hexopt.learning.reinforcement.extraction import calibrate, extract_model
+from hexopt.learning.reinforcement.returns import discounted_returns, goal_returns
+from hexopt.learning.reinforcement.rewards import RewardConfig
+from hexopt.learning.reinforcement.terrains import check_families, draw_terrain
+from hexopt.learning.reinforcement.value_function import LinearValue
+
+CHECKPOINT = "checkpoint.npz"
+#: Bank and bandwidth of the value's template features (those of the shipped L1-LR model).
+DEFAULT_BANK, DEFAULT_H = "115", 50.0
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """Settings of an RL run.
+
+    Attributes:
+        variant: ``"goal"`` or ``"wander"`` (:mod:`.rewards`, :mod:`.returns`).
+        episodes: Episodes in all.
+        families: Terrain families drawn from (:mod:`.terrains`).
+        seed: Seed of the whole run.
+        parallel: Environments simulated together (one batch).
+        learning_rate: Normalised gradient step ``α`` in (0, 2).
+        epochs: Gradient steps per episode.
+        robot: Robot name or description path.
+        resolution: Terrain resolution [m/cell].
+        rewards: Reward terms (its ``variant`` is overridden by ``variant``).
+        episode: Episode settings.
+
+    """
+
+    variant: str = "goal"
+    episodes: int = 20
+    families: tuple[str, ...] = ("stones", "trench", "rubble", "blocks", "flat")
+    seed: int = 0
+    parallel: int = 2
+    learning_rate: float = 0.5
+    epochs: int = 20
+    robot: str = "snake_monster"
+    resolution: float = 0.01
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+    episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "families", check_families(tuple(self.families)))
+        object.__setattr__(self, "rewards", RewardConfig(**{**asdict(self.rewards),
+                                                            "variant": self.variant}))  # fmt: skip
+        for name in ("episodes", "parallel", "epochs"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError(name, value, "must be a positive integer")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError("seed", self.seed, "must be an integer >= 0")
+        if not 0 < self.learning_rate < 2:
+            raise ConfigError("learning_rate", self.learning_rate, "must lie in (0, 2)")
+
+    def key(self) -> dict[str, Any]:
+        """What a checkpoint must match to be continued (everything but ``episodes``)."""
+        data = asdict(self)
+        data.pop("episodes")
+        return json.loads(json.dumps(data))
+
+
+@dataclass
+class LearnerState:
+    """Everything a run has learned so far (what the checkpoint holds)."""
+
+    value: LinearValue
+    scale: float = 0.0
+    offset: float = 0.0
+    foot_features: list[NDArray[np.float64]] = field(default_factory=list)
+    foot_held: list[bool] = field(default_factory=list)
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    wall_time: float = 0.0
+
+    @property
+    def done(self) -> int:
+        """Episodes done."""
+        return len(self.rows)
+
+
+def _returns(config: LearnerConfig, rewards: list[float]) -> NDArray[np.float64]:
+    if config.variant == "goal":
+        return goal_returns(rewards)
+    return discounted_returns(rewards, config.rewards.gamma)
+
+
+def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) -> None:
+    """Learn from one finished episode: value by its returns, then the cost calibration."""
+    if record.states:
+        returns = _returns(config, record.rewards)
+        state.value = state.value.fitted(
+            np.stack(record.states), returns, config.learning_rate, config.epochs
+        )
+    state.foot_features.extend(record.foot_features)
+    state.foot_held.extend(record.foot_held)
+    if state.foot_features:
+        u = state.value.terrain_value(np.stack(state.foot_features))
+        state.scale, state.offset = calibrate(u, state.foot_held)
+
+
+def _save_checkpoint(path: Path, config: LearnerConfig, state: LearnerState) -> None:
+    n = state.value.n_features
+    feats = np.stack(state.foot_features) if state.foot_features else np.zeros((0, n))
+    write_npz_atomic(
+        path,
+        weights=state.value.weights,
+        calibration=np.array([state.scale, state.offset]),
+        foot_features=feats,
+        foot_held=np.asarray(state.foot_held, dtype=bool),
+        meta=np.array(
+            json.dumps({"config": config.key(), "rows": state.rows, "wall_time": state.wall_time})
+        ),  # fmt: skip
+    )
+
+
+def _load_checkpoint(path: Path, config: LearnerConfig) -> LearnerState | None:
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            state = LearnerState(
+                LinearValue(data["weights"]),
+                float(data["calibration"][0]),
+                float(data["calibration"][1]),
+                list(data["foot_features"]),
+                [bool(h) for h in data["foot_held"]],
+                list(meta["rows"]),
+                float(meta["wall_time"]),
+            )
+    except (KeyError, ValueError, OSError) as exc:
+        raise InputFileError(path, f"not a hexopt RL checkpoint: {exc}") from exc
+    if meta["config"] != config.key():
+        raise InputFileError(
+            path,
+            "the checkpoint was written by a run with other settings",
+            hint="use the same settings to continue it, or another --out",
+        )
+    if state.done > config.episodes:
+        raise InputFileError(path, f"the checkpoint already has {state.done} episodes")
+    return state
+
+
+class _World:
+    """The robot, its search geometry and gait, and the simulator, shared by all episodes."""
+
+    def __init__(self, config: LearnerConfig) -> None:
+        from hexopt.footsteps.walker import LegGeometry
+        from hexopt.gait.options import GaitOptions
+        from hexopt.gait.schedule import make_gait
+        from hexopt.robot import load_robot
+        from hexopt.sim.stepping import SteppingOptions, StepSimulator
+
+        self.robot = load_robot(config.robot)
+        self.geom = LegGeometry.from_robot(self.robot)
+        self.gait = make_gait(GaitOptions(), self.robot.leg_names, self.robot.hip_positions)
+        self.sim = StepSimulator(SteppingOptions(workers=config.parallel))
+        self.spec = FeatureSpec.templates(DEFAULT_BANK, DEFAULT_H, config.resolution)
+
+
+def _episode(
+    world: _World, config: LearnerConfig, state: LearnerState, index: int
+) -> tuple[Episode, dict[str, Any]]:
+    from hexopt.features import feature_map
+
+    rng = np.random.default_rng([config.seed, index])
+    family = config.families[int(rng.integers(len(config.families)))]
+    terrain_seed = int(rng.integers(2**31))
+    terrain = draw_terrain(family, terrain_seed, config.resolution)
+    spec = world.spec
+    features = feature_map(
+        terrain, spec.template_bank(), spec.bandwidth, spec.patch_spec(), workers=1
+    )
+    u = np.nan_to_num(features.astype(np.float64)) @ state.value.theta
+    cost = expit(-(state.scale * u + state.offset))
+    env = world.sim.make_env(world.robot, terrain)
+    episode = Episode(
+        terrain, features, cost, state.value, env, world.geom, world.gait,
+        config.rewards, config.episode, rng,
+    )  # fmt: skip
+    return episode, {"family": family, "terrain_seed": terrain_seed}
+
+
+def _row(index: int, info: dict[str, Any], record: EpisodeRecord, config: LearnerConfig) -> dict:
+    returns = _returns(config, record.rewards) if record.rewards else np.zeros(1)
+    held = np.asarray(record.foot_held, dtype=float)
+    return {
+        "episode": index,
+        **info,
+        "steps": len(record.rewards),
+        "return": float(returns[0]),
+        "success": bool(record.success),
+        "fell": bool(record.fell),
+        "end": record.end,
+        "progress_m": round(record.progress, 4),
+        "feet_held_fraction": float(held.mean()) if held.size else float("nan"),
+    }
+
+
+def run_batch(world: _World, config: LearnerConfig, state: LearnerState, indices: range) -> None:
+    """Run the episodes ``indices`` in lockstep and learn from them, in order."""
+    made = [_episode(world, config, state, i) for i in indices]
+    episodes = [e for e, _ in made]
+    while True:
+        active = [(e, c) for e in episodes if (c := e.command()) is not None]
+        if not active:
+            break
+        outcomes = world.sim.step_many([e.env for e, _ in active], [c for _, c in active])
+        for (episode, _), outcome in zip(active, outcomes):
+            episode.record(outcome)
+    for index, (episode, info) in zip(indices, made):
+        update(state, config, episode.record_)
+        state.rows.append(_row(index, info, episode.record_, config))
+    rates = success_rates([r["success"] for r in state.rows])
+    for row, rate in zip(state.rows, rates):
+        row["success_rate"] = rate
+
+
+def learn(
+    config: LearnerConfig,
+    out: str | Path,
+    *,
+    progress: bool = True,
+    on_batch: Callable[[LearnerState], None] | None = None,
+) -> tuple[LearnerState, Path]:
+    """Run (or continue) an RL run into folder ``out``; return its state and the model path.
+
+    Raises:
+        InputFileError: ``out`` holds a checkpoint of a run with other settings.
+        OutputError: ``out`` cannot be written.
+
+    """
+    from hexopt.progress import progress_bar
+
+    folder = ensure_output_dir(out)
+    checkpoint = folder / CHECKPOINT
+    world = _World(config)
+    state = _load_checkpoint(checkpoint, config) or LearnerState(
+        LinearValue.zeros(len(world.spec.template_bank()))
+    )
+    bar = progress_bar(
+        total=config.episodes, initial=state.done, desc=f"learn rl ({config.variant})",
+        unit="episode", disable=not progress,
+    )  # fmt: skip
+    try:
+        while state.done < config.episodes:
+            t0 = time.perf_counter()
+            start = state.done
+            indices = range(start, min(config.episodes, start + config.parallel))
+            run_batch(world, config, state, indices)
+            state.wall_time += time.perf_counter() - t0
+            _save_checkpoint(checkpoint, config, state)
+            bar.update(len(indices))
+            bar.set_postfix_str(f"success {state.rows[-1]['success_rate']:.0%}")
+            if on_batch is not None:
+                on_batch(state)
+    finally:
+        bar.close()
+        world.sim.close()
+    return state, write_outputs(folder, config, state, world.spec)
+
+
+def write_outputs(folder: Path, config: LearnerConfig, state: LearnerState, spec: Any) -> Path:
+    """Write ``model.json``, ``curve.csv`` and ``curve.png`` of a finished run."""
+    held = np.asarray(state.foot_held, dtype=float)
+    info = {
+        "trained_by": "hexopt learn rl",
+        "variant": config.variant,
+        "episodes": state.done,
+        "families": list(config.families),
+        "seed": config.seed,
+        "robot": config.robot,
+        "w_goal": state.value.w_goal,
+        "value_bias": state.value.bias,
+        "calibration": {"scale": state.scale, "offset": state.offset},
+        "feet_landed": int(held.size),
+        "feet_held_fraction": float(held.mean()) if held.size else None,
+        "success_rate_last_10": state.rows[-1]["success_rate"] if state.rows else None,
+        "wall_time_s": round(state.wall_time, 1),
+    }
+    model = extract_model(state.value, spec, state.scale, state.offset, f"rl-{config.variant}",
+                          info)  # fmt: skip
+    path = save_model(model, folder / "model.json")
+    write_curve_csv(state.rows, folder / "curve.csv")
+    title = f"hexopt learn rl --variant {config.variant}: {state.done} episodes"
+    plot_curve(state.rows, folder / "curve.png", title)
+    return path

@@ -1,0 +1,74 @@
+"""The RL learner: seeded runs reproduce, resume from checkpoints, and write a usable model."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from hexopt.errors import ConfigError, InputFileError
+from hexopt.learning.costmap import compute_costmap
+from hexopt.learning.model_io import load_model
+from hexopt.learning.reinforcement import LearnerConfig, learn
+from hexopt.learning.reinforcement.episodes import EpisodeConfig
+from hexopt.learning.reinforcement.extraction import calibrate
+from hexopt.terrain import generators
+
+SHORT = EpisodeConfig(max_steps=3)
+
+
+def _config(**kw):
+    return LearnerConfig(episodes=2, families=("rubble", "stones"), episode=SHORT, **kw)
+
+
+def test_seeded_run_reproduces(tmp_path):
+    """Two runs with the same seed learn the same weights and the same curve."""
+    a, _ = learn(_config(seed=3), tmp_path / "a", progress=False)
+    b, _ = learn(_config(seed=3), tmp_path / "b", progress=False)
+    np.testing.assert_array_equal(a.value.weights, b.value.weights)
+    assert a.rows == b.rows
+    assert not np.allclose(a.value.weights, 0.0)  # it learned something from the returns
+
+
+def test_run_writes_model_curve_and_resumes(tmp_path):
+    """A run writes model.json (loadable, usable by compute_costmap), curve.csv and curve.png;
+    running again with more episodes continues from the checkpoint."""
+    state, model_path = learn(_config(), tmp_path, progress=False)
+    assert (tmp_path / "curve.png").stat().st_size > 0
+    with open(tmp_path / "curve.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert [int(r["episode"]) for r in rows] == [0, 1]
+    model = load_model(model_path)
+    assert model.info["episodes"] == 2 and model.info["variant"] == "goal"
+    cm = compute_costmap(generators.flat(length=0.4, width=0.4), model)
+    assert np.all((cm.cost >= 0) & (cm.cost <= 1))
+    more = LearnerConfig(episodes=3, families=("rubble", "stones"), episode=SHORT)
+    resumed, _ = learn(more, tmp_path, progress=False)
+    assert resumed.rows[:2] == state.rows and len(resumed.rows) == 3
+
+
+def test_checkpoint_of_other_settings_is_refused(tmp_path):
+    """Continuing a folder with other settings is an InputFileError, not a silent restart."""
+    learn(_config(), tmp_path, progress=False)
+    with pytest.raises(InputFileError):
+        learn(_config(seed=9), tmp_path, progress=False)
+
+
+def test_calibration_orders_held_feet_above_slipped_ones():
+    """Feet with a higher terrain value held more often: the fitted scale is positive and the
+    cost crosses 0.5 between the two groups; with no slipped foot nothing is fitted."""
+    u = np.r_[np.linspace(-2, -1, 20), np.linspace(1, 2, 20)]
+    held = u > 0
+    scale, offset = calibrate(u, held)
+    assert scale > 0
+    assert scale * -1.0 + offset < 0 < scale * 1.0 + offset
+    assert calibrate(u, np.ones_like(u, bool)) == (0.0, 0.0)
+
+
+def test_bad_settings_are_refused():
+    """Unknown families, variants and non-positive episode counts are ConfigErrors."""
+    with pytest.raises(ConfigError):
+        LearnerConfig(families=("moon",))
+    with pytest.raises(ConfigError):
+        LearnerConfig(variant="sprint")
+    with pytest.raises(ConfigError):
+        LearnerConfig(episodes=0)
