@@ -125,11 +125,13 @@ def assert_success(
     import numpy as np
 
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "verdict    OK: converged and verified" in result.stdout
-    for stage in ("terrain", "cost map", "footsteps", "trajectory NLP", "verification"):
-        assert f"{stage} done in" in result.stderr
+    assert "verdict    OK: converged, verified and walks in simulation" in result.stdout
+    stages = ("terrain", "cost map", "footsteps", "trajectory NLP", "verification", "replay")
+    for stage in stages:
+        assert f"{stage} done in" in result.stderr or f"{stage} in MuJoCo done in" in result.stderr
     report = json.loads((out / "report.json").read_text())
-    assert report["summary"]["verdict"] == "verified"
+    assert report["summary"]["verdict"] == "verified-walks"
+    assert report["summary"]["replay"]["walks"] and (out / "replay.json").is_file()
     assert {s["name"] for s in report["stages"]} >= {"footsteps", "trajectory NLP", "verification"}
     with np.load(out / "trajectory.npz") as data:
         assert data["q"].shape[0] == data["t"].shape[0] > 2

@@ -49,16 +49,19 @@ def solve(path: Path, out: Path, timeout: float) -> subprocess.CompletedProcess[
 @pytest.mark.problems
 @pytest.mark.parametrize("path", SOLVED_HERE, ids=[p.stem for p in SOLVED_HERE])
 def test_shipped_problem_is_solved_and_verified(path, tmp_path):
-    """The problem's trajectory converges and passes every verification check."""
+    """The problem's trajectory converges, passes every verification check and walks in MuJoCo.
+
+    A verified trajectory that fails in simulation exits 6 with the verdict
+    ``verified-fails-in-simulation``; the assertion message then gives the replay's figures.
+    """
     out = tmp_path / "out"
     result = solve(path, out, TIMEOUT)
     log = os.environ.get("HEXOPT_E2E_LOG")
     if log:
         with open(log, "a") as stream:
             stream.write(f"## {path.stem} (exit {result.returncode})\n{result.stdout}\n")
-    assert result.returncode == 0, result.stdout + result.stderr[-3000:]
+    assert result.returncode in (0, 6), result.stdout + result.stderr[-3000:]
     report = json.loads((out / "report.json").read_text())
-    assert report["summary"]["verdict"] == "verified"
     assert all(check["passed"] for check in report["verification"]["checks"])
     problem = load_problem(path)
     with np.load(out / "trajectory.npz") as data:
@@ -66,3 +69,6 @@ def test_shipped_problem_is_solved_and_verified(path, tmp_path):
     goal = np.array([problem.goal.x, problem.goal.y])
     assert np.linalg.norm(end - goal) <= problem.goal.tolerance + 0.1, (end, goal)
     assert not (out / "trajectory.rejected.npz").exists()
+    replay = report["summary"]["replay"]
+    assert report["summary"]["verdict"] == "verified-walks", (replay["failures"], result.stdout)
+    assert result.returncode == 0

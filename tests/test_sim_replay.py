@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -108,12 +109,14 @@ def test_trajectory_for_another_robot_is_refused(standing, tmp_path, capsys):
         replay_trajectory(standing, load_robot("solo12"))
 
 
-def test_terrain_the_height_field_cannot_represent_is_refused(robot, tmp_path, capsys):
-    """A map with a sharply twisted cell: exit 2, the error names the fix, no files written."""
-    heights = np.zeros((101, 101))
-    heights[0:2, 0:2] = [[0.0, 0.05], [0.05, 0.0]]  # a 5 cm saddle in a corner cell
-    terrain = HeightMap(heights, 0.01, origin=(-0.5, -0.5), name="saddle")
-    path = write_trajectory(tmp_path / "trajectory.npz", standing_trajectory(robot, terrain))
+def test_terrain_the_height_field_cannot_represent_is_refused(standing, tmp_path, capsys):
+    """A sharply twisted cell under a foot: exit 2, the error names the fix, no files written."""
+    terrain = standing.terrain
+    iy, ix = terrain.cell_of(*standing.dense.footholds[0, 0, :2])
+    heights = np.array(terrain.heights)
+    heights[iy + 1, ix + 1] = heights[iy + 2, ix + 2] = 0.03  # a 1.5 cm saddle next to the foot
+    twisted = replace(standing, terrain=HeightMap(heights, terrain.resolution, terrain.origin))
+    path = write_trajectory(tmp_path / "trajectory.npz", twisted)
     out = tmp_path / "replay"
     assert main(["replay", str(path), "--out", str(out)]) == 2
     err = capsys.readouterr().err

@@ -2,7 +2,8 @@
 
 Exit status: 0 when the trajectory converged and passed verification; 2 for bad input (problem
 file, terrain file, start or goal off the map, unwritable output folder); 3 when the footstep
-search found no way; 4 when the NLP did not converge; 5 when verification failed.
+search found no way; 4 when the NLP did not converge; 5 when verification failed; 6 when the
+verified trajectory fails in simulation (the MuJoCo replay fell or left its bounds).
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from hexopt.errors import NotConvergedError, VerificationError
+from hexopt.errors import NotConvergedError, SimulationFailedError, VerificationError
 from hexopt.terrain.arguments import add_terrain_file_options
 
 
@@ -41,6 +42,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default="all",
         help="all (PNGs, GIF, 3-D HTML; default), static (PNGs only) or none",
     )
+    parser.add_argument(
+        "--no-replay", action="store_true", help="skip the MuJoCo replay of the trajectory"
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     parser.set_defaults(func=run)
 
@@ -61,8 +65,12 @@ def run(args: argparse.Namespace) -> int:
         goal=args.goal,
         out_dir=args.out,
     )
-    result = run_problem(problem, pictures=args.pictures, progress=not args.quiet)
+    result = run_problem(
+        problem, pictures=args.pictures, progress=not args.quiet, replay=not args.no_replay
+    )
     print(format_summary(result))
     if result.ok:
         return 0
+    if result.verdict == "verified-fails-in-simulation":
+        return SimulationFailedError.exit_code
     return NotConvergedError.exit_code if not result.converged else VerificationError.exit_code

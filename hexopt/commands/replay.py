@@ -61,14 +61,13 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.errors import SimulationFailedError
     from hexopt.io.trajectory_file import load_trajectory
     from hexopt.robot import load_robot
-    from hexopt.sim.model import build_sim_model
-    from hexopt.sim.replay import check_robot_matches, replay_trajectory
+    from hexopt.sim.replay import check_robot_matches, replay_model, replay_trajectory
     from hexopt.sim.replay_files import replay_summary, write_replay
 
     trajectory = load_trajectory(args.trajectory)
     robot = load_robot(args.robot or trajectory.robot)
     check_robot_matches(robot, trajectory)
-    sim = build_sim_model(robot, trajectory.terrain)
+    sim = replay_model(robot, trajectory)
     out = args.out if args.out is not None else args.trajectory.parent
     result = replay_trajectory(
         trajectory, robot, controller=args.controller, sim=sim, progress=not args.quiet

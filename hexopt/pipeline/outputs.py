@@ -31,6 +31,10 @@ OUTPUT_FILES = (
     "walk.gif",
     "view3d.html",
     "search_failed.png",
+    "replay.npz",
+    "replay.json",
+    "replay.png",
+    "replay.gif",
 )
 
 

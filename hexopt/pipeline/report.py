@@ -77,8 +77,16 @@ def run_summary(
     facts: dict[str, Any],
     converged: bool,
     verified: bool,
+    replay: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Summarise a run: route, distance [m], phases, steps, walking time [s], solver, verdict."""
+    """Summarise a run: route, distance [m], phases, steps, walking time [s], solver, verdict.
+
+    ``replay`` is the replay stage's figures (``ReplayOutcome.to_dict()``), None when the run
+    was not replayed; it also decides between ``verified-walks`` and
+    ``verified-fails-in-simulation``.
+    """
+    from hexopt.pipeline.replay_stage import replay_verdict
+
     start = np.array([problem.start.x, problem.start.y])
     goal = np.array([problem.goal.x, problem.goal.y])
     end = np.array(plan.phases[-1].body.position[:2]) if plan.phases else start
@@ -87,6 +95,7 @@ def run_summary(
         if converged and verified
         else ("not-converged" if not converged else "verification-failed")
     )
+    verdict = replay_verdict(verdict, None if replay is None else bool(replay["walks"]))
     return {
         "problem": problem.name,
         "robot": robot.name,
@@ -101,6 +110,7 @@ def run_summary(
         "solver": facts,
         "converged": converged,
         "verified": verified,
+        "replay": replay,
         "verdict": verdict,
     }
 
@@ -165,11 +175,13 @@ def format_summary(result: PipelineResult) -> str:
             "verify     "
             + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
         )
+    if result.replay is not None:
+        from hexopt.pipeline.replay_stage import replay_note
+
+        lines.append(f"replay     {replay_note(result.replay)} (MuJoCo, ff+pd; replay.json)")
     lines.append(f"output     {result.out_dir}/ ({', '.join(result.files)})")
-    verdict = {
-        "verified": "OK: converged and verified",
-        "not-converged": "FAILED: the trajectory NLP did not converge",
-        "verification-failed": "FAILED: the trajectory did not pass verification",
-    }[result.verdict]
+    from hexopt.pipeline.replay_stage import VERDICTS
+
+    verdict = VERDICTS[result.verdict]
     lines.append(f"verdict    {verdict}")
     return "\n".join(lines)

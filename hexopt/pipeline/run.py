@@ -26,6 +26,12 @@ from hexopt.io.atomic import write_json_atomic
 from hexopt.io.problem import GoalRegion, Problem
 from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
+from hexopt.pipeline.replay_stage import (
+    check_replay_possible,
+    replay_note,
+    replay_stage,
+    replay_verdict,
+)
 from hexopt.pipeline.report import (
     StageTime,
     count_steps,
@@ -66,18 +72,25 @@ class PipelineResult:
     plan: Any = None
     trajopt: Any = None
     verification: Any = None
+    replay: Any = None
 
     @property
     def ok(self) -> bool:
-        """Converged and verified: the only outcome ``hexopt plan`` exits 0 for."""
-        return self.converged and self.verified
+        """Converged, verified and (if replayed) walks: the outcomes ``hexopt plan`` exits 0 for."""
+        return self.verdict in ("verified", "verified-walks")
 
     @property
     def verdict(self) -> str:
-        """One word of the outcome: ``verified``, ``not-converged`` or ``verification-failed``."""
+        """One word of the outcome (the keys of :data:`~hexopt.pipeline.replay_stage.VERDICTS`).
+
+        ``verified-walks``, ``verified`` (not replayed), ``verified-fails-in-simulation``,
+        ``not-converged`` or ``verification-failed``.
+        """
         if not self.converged:
             return "not-converged"
-        return "verified" if self.verified else "verification-failed"
+        if not self.verified:
+            return "verification-failed"
+        return replay_verdict("verified", None if self.replay is None else self.replay.walks)
 
 
 @dataclass
@@ -208,6 +221,7 @@ def run_problem(
     pictures: str = "all",
     progress: bool = True,
     echo: Callable[[str], None] | None = None,
+    replay: bool = True,
 ) -> PipelineResult:
     """Solve ``problem`` end to end and write its outputs to ``problem.output_dir``.
 
@@ -222,10 +236,13 @@ def run_problem(
         pictures: ``"all"``, ``"static"`` (PNG only) or ``"none"``.
         progress: Show progress bars of the long stages.
         echo: Where stage lines go (default: stderr).
+        replay: Replay the verified trajectory in MuJoCo (``replay.*`` files; the GIF only
+            with ``pictures="all"``).
 
     Raises:
         OutputError: the output folder cannot be written (checked before any work).
-        TerrainError: start or goal off the map.
+        TerrainError: start or goal off the map; with ``replay``, a terrain the MuJoCo height
+            field cannot represent near the footholds (checked before the NLP).
         PlanningError: the footstep search found no way to the goal.
         HexoptError: any stage's input error.
 
@@ -234,7 +251,7 @@ def run_problem(
         raise ConfigError("pictures", pictures, f"must be one of {', '.join(PICTURE_LEVELS)}")
     out_dir = prepare_output(problem.output_dir)
     say = echo or _stderr
-    clock = _Clock(say, total=7 if pictures != "none" else 6, ticking=progress)
+    clock = _Clock(say, total=(7 if pictures != "none" else 6) + int(replay), ticking=progress)
     with clock.stage("terrain") as note:
         terrain = problem.build_terrain()
         note["note"] = f"{terrain.nx} x {terrain.ny} cells at {terrain.resolution * 100:g} cm"
@@ -252,6 +269,8 @@ def run_problem(
     with clock.stage("footsteps") as note:
         plan = plan_problem_footsteps(problem, terrain, costmap, robot, progress, out_dir)
         note["note"] = f"{len(plan.phases)} phases, {count_steps(plan)} steps"
+        if replay:
+            check_replay_possible(terrain, plan)
     with clock.stage("trajectory NLP", tick=True) as note:
         from hexopt.trajopt.optimize import optimize_plan
 
@@ -295,6 +314,17 @@ def run_problem(
         if written is not None:
             name = "trajectory.npz" if converged and verified else "trajectory.rejected.npz"
             Path(written).rename(staged / name)
+        outcome = None
+        if replay:
+            with clock.stage("replay in MuJoCo", tick=True) as note:
+                if converged and verified:
+                    outcome = replay_stage(
+                        staged / "trajectory.npz", robot, staged,
+                        video=pictures == "all", progress=False,
+                    )  # fmt: skip
+                    note["note"] = replay_note(outcome)
+                else:
+                    note["note"] = "skipped: no verified trajectory"
         plan.save(staged / "plan.json")
         costmap.save(staged / "costmap.npz")
         save_terrain(terrain, staged / "terrain.npz")
@@ -312,7 +342,10 @@ def run_problem(
                     progress=progress,
                 )
                 note["note"] = ", ".join(made)
-        summary = run_summary(problem, terrain, robot, plan, facts, converged, verified)
+        summary = run_summary(
+            problem, terrain, robot, plan, facts, converged, verified,
+            replay=None if outcome is None else outcome.to_dict(),
+        )  # fmt: skip
         write_json_atomic(
             staged / "report.json",
             run_report(problem, summary, clock.stages, facts, result, report),
@@ -329,4 +362,5 @@ def run_problem(
         plan,
         result,
         report,
+        outcome,
     )

@@ -47,8 +47,16 @@ def bilinear_twist(terrain: HeightMap) -> NDArray[np.float64]:
     return 0.5 * np.abs(h[:-1, :-1] + h[1:, 1:] - h[:-1, 1:] - h[1:, :-1])
 
 
-def check_representable(terrain: HeightMap, options: SimOptions) -> None:
-    """Refuse a map MuJoCo's height field cannot represent faithfully.
+def check_representable(
+    terrain: HeightMap, options: SimOptions, near: NDArray[np.float64] | None = None
+) -> None:
+    """Refuse a map MuJoCo's height field cannot represent faithfully where it matters.
+
+    Args:
+        terrain: The height map.
+        options: ``max_twist``, ``twist_radius`` and ``height_precision``.
+        near: ``[M, 2]`` points (the footholds) [m]: only cells whose centre is within
+            ``options.twist_radius`` of one are checked for twist; None → every cell.
 
     Raises:
         TerrainError: a cell's bilinear and triangulated surfaces differ by more than
@@ -57,6 +65,9 @@ def check_representable(terrain: HeightMap, options: SimOptions) -> None:
 
     """
     twist = bilinear_twist(terrain)
+    if near is not None:
+        mask = _near_mask(terrain, np.asarray(near, dtype=float), options.twist_radius)
+        twist = np.where(mask, twist, 0.0)
     worst = float(twist.max(initial=0.0))
     if worst > options.max_twist:
         iy, ix = np.unravel_index(int(np.argmax(twist)), twist.shape)
@@ -65,7 +76,8 @@ def check_representable(terrain: HeightMap, options: SimOptions) -> None:
             f"terrain {terrain.name!r} cannot be represented as a MuJoCo height field at "
             f"{terrain.resolution * 100:g} cm: MuJoCo's triangles and hexopt's bilinear surface "
             f"differ by {worst * 100:.2f} cm at ({float(x):.3f}, {float(y):.3f}) m "
-            f"(limit {options.max_twist * 100:g} cm, SimOptions.max_twist)",
+            f"(limit {options.max_twist * 100:g} cm, SimOptions.max_twist"
+            + (", near a foothold)" if near is not None else ")"),
             hint="resample the height map at a finer resolution, or smooth it",
         )
     span = float(np.ptp(terrain.heights))
@@ -78,14 +90,30 @@ def check_representable(terrain: HeightMap, options: SimOptions) -> None:
         )
 
 
-def height_field(terrain: HeightMap, options: SimOptions) -> HeightFieldData:
+def _near_mask(terrain: HeightMap, points: NDArray[np.float64], radius: float) -> NDArray[np.bool_]:
+    """``[ny-1, nx-1]`` True for cells whose centre is within ``radius`` [m] of a point."""
+    from scipy.spatial import cKDTree
+
+    x = terrain.x_coords[:-1] + 0.5 * terrain.resolution
+    y = terrain.y_coords[:-1] + 0.5 * terrain.resolution
+    gx, gy = np.meshgrid(x, y)
+    centres = np.column_stack([gx.ravel(), gy.ravel()])
+    if len(points) == 0:
+        return np.zeros(gx.shape, dtype=bool)
+    distance, _ = cKDTree(points.reshape(-1, 2)).query(centres, k=1)
+    return (distance <= radius).reshape(gx.shape)
+
+
+def height_field(
+    terrain: HeightMap, options: SimOptions, near: NDArray[np.float64] | None = None
+) -> HeightFieldData:
     """The MuJoCo height field of ``terrain`` (same extent and resolution).
 
     Raises:
-        TerrainError: see :func:`check_representable`.
+        TerrainError: see :func:`check_representable` (``near``: the footholds).
 
     """
-    check_representable(terrain, options)
+    check_representable(terrain, options, near)
     h = np.asarray(terrain.heights, dtype=float)
     low = float(h.min())
     span = max(float(h.max()) - low, MIN_RANGE)

@@ -204,8 +204,8 @@ def _add_robot(spec: Any, robot: Any) -> None:
         actuator.name = f"{name}_motor"
         actuator.target = name
         actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        actuator.ctrlrange = [-float(effort), float(effort)]
-        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        actuator.forcerange = [-float(effort), float(effort)]
+        actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
 
 def _child_link(spec: Any, joint_name: str) -> str:
@@ -216,8 +216,10 @@ def _child_link(spec: Any, joint_name: str) -> str:
     return ""
 
 
-def _add_terrain(spec: Any, terrain: HeightMap, options: SimOptions, mu: float) -> None:
-    field = height_field(terrain, options)
+def _add_terrain(
+    spec: Any, terrain: HeightMap, options: SimOptions, mu: float, near: Any = None
+) -> None:
+    field = height_field(terrain, options, near)
     hfield = spec.add_hfield()
     hfield.name = TERRAIN_GEOM
     hfield.nrow = field.nrow
@@ -266,8 +268,21 @@ def _apply_options(spec: Any, robot: Any, options: SimOptions) -> None:
         joint.frictionloss = 0.0
 
 
-def build_sim_model(robot: Any, terrain: HeightMap, options: SimOptions | None = None) -> SimModel:
+def build_sim_model(
+    robot: Any,
+    terrain: HeightMap,
+    options: SimOptions | None = None,
+    *,
+    footholds: NDArray[np.float64] | None = None,
+) -> SimModel:
     """Compile the MuJoCo model of ``robot`` standing on ``terrain``.
+
+    Args:
+        robot: The hexopt robot.
+        terrain: The height map.
+        options: Contact and integration settings (default :class:`SimOptions`).
+        footholds: ``[..., 2 or 3]`` footholds [m] the feet will use: the height field must
+            represent the map faithfully near them (None: everywhere).
 
     Raises:
         TerrainError: the terrain cannot be a MuJoCo height field (see
@@ -281,7 +296,8 @@ def build_sim_model(robot: Any, terrain: HeightMap, options: SimOptions | None =
     except Exception as exc:  # mujoco raises ValueError with the parser's message
         raise RobotModelError(robot.name, f"MuJoCo cannot read the URDF: {exc}") from exc
     _add_robot(spec, robot)
-    _add_terrain(spec, terrain, options, robot.mu)
+    near = None if footholds is None else np.asarray(footholds, dtype=float)[..., :2].reshape(-1, 2)
+    _add_terrain(spec, terrain, options, robot.mu, near)
     _apply_options(spec, robot, options)
     try:
         model = spec.compile()

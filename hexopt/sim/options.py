@@ -37,9 +37,12 @@ class SimOptions:
             freely, like the NLP's point foot, which carries no moment).
         terrain_base: Thickness of the height field's solid base below its lowest point [m].
         max_twist: Largest allowed difference [m] between the bilinear surface hexopt plans on
-            and MuJoCo's triangulated height field, at any cell centre (half the cell's
-            "twist" ``|h00 + h11 − h10 − h01| / 2``); a rougher map cannot be represented at
-            its resolution and is refused.
+            and MuJoCo's triangulated height field at a cell centre (half the cell's "twist"
+            ``|h00 + h11 − h10 − h01| / 2``) in the cells the feet use (within
+            ``twist_radius`` of a foothold); a map rougher there cannot be represented at its
+            resolution and is refused.
+        twist_radius: Distance from a foothold [m] within which cells are checked: the foot
+            sphere plus room for it to slide.
         height_precision: Largest allowed height quantisation [m] of the height field (MuJoCo
             stores heights as float32 fractions of the height range).
         contact_margin: Collision detection margin [m] (contacts are detected this far out;
@@ -56,6 +59,7 @@ class SimOptions:
     condim: int = 3
     terrain_base: float = 0.1
     max_twist: float = 0.01
+    twist_radius: float = 0.05
     height_precision: float = 1e-5
     contact_margin: float = 0.0
 
@@ -79,7 +83,7 @@ class SimOptions:
             )
         if self.condim not in (1, 3, 4, 6):
             raise ConfigError("condim", self.condim, "must be 1, 3, 4 or 6")
-        for name in ("terrain_base", "max_twist", "height_precision"):
+        for name in ("terrain_base", "max_twist", "twist_radius", "height_precision"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ConfigError(name, value, "must be a positive length [m]")

@@ -21,7 +21,13 @@ from hexopt.errors import RobotModelError
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.progress import progress_bar
 from hexopt.sim.contacts import foot_contact_forces
-from hexopt.sim.controller import ReplayGains, check_controller
+from hexopt.sim.controller import (
+    ReplayGains,
+    check_controller,
+    configure_joint_servos,
+    joint_gains,
+    servo_commands,
+)
 from hexopt.sim.metrics import FallCriteria, ReplayMetrics, fallen, replay_metrics
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
@@ -93,6 +99,17 @@ def check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
         )
 
 
+def replay_model(robot: Any, trajectory: Trajectory, options: SimOptions | None = None) -> SimModel:
+    """The MuJoCo model to replay ``trajectory`` on (its terrain, checked at its footholds).
+
+    Raises:
+        TerrainError: the terrain near the footholds cannot be a MuJoCo height field.
+
+    """
+    footholds = np.unique(np.round(trajectory.dense.footholds[..., :2].reshape(-1, 2), 6), axis=0)
+    return build_sim_model(robot, trajectory.terrain, options, footholds=footholds)
+
+
 def _references(trajectory: Trajectory, times: NDArray[np.float64], nj: int) -> tuple[Any, ...]:
     dense = trajectory.dense
     q = np.stack([np.interp(times, dense.t, dense.q[:, 7 + j]) for j in range(nj)], axis=1)
@@ -136,7 +153,7 @@ def replay_trajectory(
     check_robot_matches(robot, trajectory)
     gains = gains or ReplayGains()
     fall = fall or FallCriteria()
-    sim = sim or build_sim_model(robot, trajectory.terrain, options)
+    sim = sim or replay_model(robot, trajectory, options)
     options = sim.options
     model, data = sim.model, sim.make_data()
     dense = trajectory.dense
@@ -145,20 +162,19 @@ def replay_trajectory(
     every = max(1, int(round(record_interval / dt)))
     step_times = dense.t[0] + dt * np.arange(steps)
     q_ref, v_ref, tau_ff = _references(trajectory, step_times, robot.nj)
-    use_ff = controller in ("ff+pd", "ff")
-    use_pd = controller in ("ff+pd", "pd")
-    tau_max = sim.tau_max
-    kp = gains.kp * tau_max if use_pd else np.zeros_like(tau_max)
-    kd = gains.kd * tau_max if use_pd else np.zeros_like(tau_max)
-    if not use_ff:
+    if controller == "pd":
         tau_ff = np.zeros_like(tau_ff)
-    qi, di, ai = sim.qpos_index, sim.dof_index, sim.actuator_index
+    kp, kd = joint_gains(controller, gains, sim.tau_max)
+    configure_joint_servos(sim, kp, kd)
+    commands = servo_commands(kp, kd, q_ref, v_ref, tau_ff)
+    ai = sim.actuator_index
     sim.set_state(data, dense.q[0], dense.v[0])
     log: dict[str, list[Any]] = {k: [] for k in ("t", "q", "v", "f", "touch", "feet", "tau")}
 
-    def record(t: float, tau: NDArray[np.float64]) -> bool:
+    def record(t: float, k: int) -> bool:
         q, v = sim.from_mujoco(data.qpos, data.qvel)
         forces, touching = foot_contact_forces(sim, data)
+        tau = tau_ff[k] + kp * (q_ref[k] - q[7:]) + kd * (v_ref[k] - v[6:])  # before clipping
         for key, value in zip(
             log, (t, q, v, forces, touching, data.site_xpos[sim.foot_sites], tau)
         ):
@@ -166,19 +182,18 @@ def replay_trajectory(
         return fallen(sim, data, robot, fall)
 
     start = time.perf_counter()
-    tau = tau_ff[0] + kp * (q_ref[0] - data.qpos[qi])
-    record(float(dense.t[0]), tau)
+    record(float(dense.t[0]), 0)
+    ctrl = data.ctrl
     bar = progress_bar(
         total=steps, desc="      replay", unit="step", disable=not progress, leave=False
     )
     with bar:
         for k in range(steps):
-            tau = tau_ff[k] + kp * (q_ref[k] - data.qpos[qi]) + kd * (v_ref[k] - data.qvel[di])
-            data.ctrl[ai] = tau
+            ctrl[ai] = commands[k]
             mujoco.mj_step(model, data)
             if (k + 1) % every == 0 or k == steps - 1:
                 bar.update(every)
-                if record(float(step_times[k] + dt), tau):
+                if record(float(step_times[k] + dt), min(k + 1, steps - 1)):
                     break
     wall = time.perf_counter() - start
     arrays = {k: np.array(v) for k, v in log.items()}

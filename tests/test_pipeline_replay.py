@@ -1,0 +1,71 @@
+"""The replay stage of `hexopt plan`: its files, its verdicts, and its early terrain check."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from hexopt.errors import TerrainError
+from hexopt.io.trajectory_file import write_trajectory
+from hexopt.pipeline.replay_stage import (
+    VERDICTS,
+    ReplayOutcome,
+    check_replay_possible,
+    replay_stage,
+    replay_verdict,
+)
+from hexopt.pipeline.run import PipelineResult
+from hexopt.robot import load_robot
+from hexopt.terrain import HeightMap, make_terrain
+from hexopt.trajopt.standard_plans import tripod_walk_plan
+from hexopt.trajopt.static import standing_trajectory
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("snake_monster")
+
+
+def test_replay_stage_writes_the_replay_files(robot, tmp_path):
+    """The stage replays the written file and leaves replay.npz/json/png beside it."""
+    standing = standing_trajectory(robot, make_terrain("flat", length=1.0, width=1.0))
+    path = write_trajectory(tmp_path / "trajectory.npz", standing)
+    outcome = replay_stage(path, robot, tmp_path, video=False, progress=False)
+    assert outcome.walks and outcome.failures == ()
+    assert set(outcome.files) == {"replay.npz", "replay.json", "replay.png"}
+    assert json.loads((tmp_path / "replay.json").read_text())["walks"] is True
+    entry = outcome.to_dict()
+    assert entry["controller"] == "ff+pd" and entry["fell"] is False
+
+
+def test_verdicts_tell_walking_from_failing_in_simulation():
+    """Only a verified run is judged by its replay; a failing replay is never an OK verdict."""
+    assert replay_verdict("verified", True) == "verified-walks"
+    assert replay_verdict("verified", False) == "verified-fails-in-simulation"
+    assert replay_verdict("verified", None) == "verified"
+    assert replay_verdict("verification-failed", True) == "verification-failed"
+    assert VERDICTS["verified-fails-in-simulation"].startswith("FAILED")
+
+
+def test_failing_replay_makes_the_run_not_ok():
+    """A converged, verified run whose replay fell is not ok and says so."""
+    fell = ReplayOutcome({"walks": False}, None, (), ("fell at t = 1.20 s",))
+    result = PipelineResult(None, None, (), (), True, True, {}, replay=fell)  # type: ignore[arg-type]
+    assert result.verdict == "verified-fails-in-simulation" and not result.ok
+    walked = PipelineResult(None, None, (), (), True, True, {}, replay=None)  # type: ignore[arg-type]
+    assert walked.verdict == "verified" and walked.ok
+
+
+def test_twisted_terrain_at_a_foothold_stops_the_run_before_the_nlp(robot):
+    """A cell the height field cannot represent under a planned foothold is a TerrainError."""
+    flat = make_terrain("flat", length=1.5, width=1.2)
+    plan = tripod_walk_plan(robot, flat, n_steps=2, step_length=0.08)
+    check_replay_possible(flat, plan)  # flat ground is fine
+    iy, ix = flat.cell_of(*plan.phases[0].footholds[0, :2])
+    heights = np.array(flat.heights)
+    heights[iy, ix] = 0.04  # a 4 cm spike: its cells twist by 2 cm
+    spiky = HeightMap(heights, flat.resolution, flat.origin, name="spike")
+    with pytest.raises(TerrainError, match="near a foothold"):
+        check_replay_possible(spiky, plan)
