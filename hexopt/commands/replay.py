@@ -37,8 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def format_replay(metrics: dict, video: str | None) -> str:
-    """The lines ``hexopt replay`` prints."""
+def format_replay(metrics: dict) -> str:
+    """The lines ``hexopt replay`` prints, from the content of ``replay.json``."""
+    video = metrics["video"]
+    sphere = metrics.get("plan_sphere_feet") or {}
     lines = [
         f"simulated  {metrics['simulated_time']:.2f} of {metrics['planned_time']:.2f} s "
         f"({metrics['realtime_factor']:.2f}x real time)",
@@ -49,6 +51,9 @@ def format_replay(metrics: dict, video: str | None) -> str:
         f"missed footholds {metrics['missed_footholds']} of {metrics['touchdowns']}, "
         f"contact lost {metrics['contact_lost_fraction'] * 100:.1f} % of stance",
         f"torques    saturated {metrics['torque_saturation_fraction'] * 100:.2f} % of samples",
+        f"plan       planned sphere feet cut the terrain by up to "
+        f"{sphere.get('sphere_penetration_max', 0.0) * 1000:.1f} mm; contact normals off by up to "
+        f"{math.degrees(sphere.get('sphere_normal_error_max', 0.0)):.1f} deg",
         f"video      {video + ' rendering' if video else 'none'}",
     ]
     verdict = "walks as planned" if metrics["walks"] else "FAILS: " + "; ".join(metrics["failures"])
@@ -62,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.io.trajectory_file import load_trajectory
     from hexopt.robot import load_robot
     from hexopt.sim.replay import check_robot_matches, replay_model, replay_trajectory
-    from hexopt.sim.replay_files import replay_summary, write_replay
+    from hexopt.sim.replay_files import write_replay
 
     trajectory = load_trajectory(args.trajectory)
     robot = load_robot(args.robot or trajectory.robot)
@@ -72,8 +77,8 @@ def run(args: argparse.Namespace) -> int:
     result = replay_trajectory(
         trajectory, robot, controller=args.controller, sim=sim, progress=not args.quiet
     )
-    names, video = write_replay(out, result, trajectory, sim, video=not args.no_video)
-    print(format_replay(replay_summary(result, video), video))
+    names, summary = write_replay(out, result, trajectory, sim, video=not args.no_video)
+    print(format_replay(summary))
     print(f"output     {out}/ ({', '.join(names)})")
     if not result.metrics.walks:
         return SimulationFailedError.exit_code

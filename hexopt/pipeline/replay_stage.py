@@ -77,13 +77,9 @@ def replay_stage(
     trajectory = load_trajectory(trajectory_path)
     sim = replay_model(robot, trajectory)
     result = replay_trajectory(trajectory, robot, sim=sim, progress=progress)
-    files, kind = write_replay(out_dir, result, trajectory, sim, video=video)
-    metrics = {
-        **result.metrics.to_dict(),
-        "controller": result.controller,
-        "realtime_factor": result.realtime_factor,
-    }
-    return ReplayOutcome(metrics, kind, files, tuple(result.metrics.failures()))
+    files, summary = write_replay(out_dir, result, trajectory, sim, video=video)
+    metrics = {key: value for key, value in summary.items() if key not in ("video", "failures")}
+    return ReplayOutcome(metrics, summary["video"], files, tuple(result.metrics.failures()))
 
 
 def replay_note(outcome: ReplayOutcome) -> str:

@@ -27,8 +27,14 @@ REPLAY_FORMAT = "hexopt-replay/1"
 REPLAY_FILES = ("replay.npz", "replay.json", "replay.png", "replay.gif")
 
 
-def replay_summary(result: Any, video: str | None) -> dict[str, Any]:
-    """The content of ``replay.json``: metrics, controller, gains, settings, speed."""
+def replay_summary(
+    result: Any, video: str | None, sphere: dict[str, float] | None = None
+) -> dict[str, Any]:
+    """The content of ``replay.json``: metrics, controller, gains, settings, speed.
+
+    ``sphere`` is the plan's sphere-foot diagnosis
+    (:meth:`hexopt.sim.sphere_contact.SphereContactReport.to_dict`), under ``plan_sphere_feet``.
+    """
     return {
         "format": REPLAY_FORMAT,
         **result.metrics.to_dict(),
@@ -39,6 +45,7 @@ def replay_summary(result: Any, video: str | None) -> dict[str, Any]:
         "realtime_factor": result.realtime_factor,
         "video": video,
         "failures": result.metrics.failures(),
+        "plan_sphere_feet": sphere,
     }
 
 
@@ -58,17 +65,18 @@ def _write_npz(path: Path, result: Any, trajectory: Trajectory) -> None:
 
 def write_replay(
     out_dir: str | Path, result: Any, trajectory: Trajectory, sim: SimModel, *, video: bool = True
-) -> tuple[tuple[str, ...], str | None]:
-    """Write the replay files into ``out_dir``; returns the names written and the video kind.
+) -> tuple[tuple[str, ...], dict[str, Any]]:
+    """Write the replay files into ``out_dir``; returns the names written and ``replay.json``.
 
-    The video kind is ``"mujoco"`` (MuJoCo's offscreen renderer), ``"matplotlib"`` (no GL
-    backend: hexopt's stick figure) or None (``video=False``).
+    ``replay.json``'s ``video`` is ``"mujoco"`` (MuJoCo's offscreen renderer),
+    ``"matplotlib"`` (no GL backend: hexopt's stick figure) or None (``video=False``).
 
     Raises:
         OutputError: the folder cannot be created or written.
 
     """
     from hexopt.sim.plot import replay_figure
+    from hexopt.sim.sphere_contact import sphere_contact_report
     from hexopt.sim.video import render_replay_video
     from hexopt.viz.style import save_figure
 
@@ -82,10 +90,12 @@ def write_replay(
         figure = replay_figure(result, trajectory, tuple(sim.robot.leg_names))
         save_figure(figure, staged / "replay.png")
         kind = render_replay_video(staged / "replay.gif", sim, result) if video else None
-        write_json_atomic(staged / "replay.json", replay_summary(result, kind))
+        sphere = sphere_contact_report(trajectory, sim.robot).to_dict()
+        summary = replay_summary(result, kind, sphere)
+        write_json_atomic(staged / "replay.json", summary)
         names = tuple(sorted(p.name for p in staged.iterdir()))
         for name in names:
             os.replace(staged / name, folder / name)
-        return names, kind
+        return names, summary
     finally:
         shutil.rmtree(staged, ignore_errors=True)
