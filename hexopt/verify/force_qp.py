@@ -39,6 +39,10 @@ class ForceQPResult:
     status: str
 
 
+#: Inputs at or beyond this magnitude are refused (OSQP treats 1e30 as infinity).
+QP_INPUT_LIMIT = 1e20
+
+
 def tangent_basis(normal: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Two unit vectors orthogonal to ``normal`` and to each other."""
     n = normal / np.linalg.norm(normal)
@@ -82,6 +86,9 @@ def solve_force_qp(
     if ns == 0:
         return ForceQPResult(np.zeros((0, 3)), float(np.abs(base_rnea).max()), "no stance feet")
     nf = 3 * ns
+    data = (base_jacobians, base_rnea, normals)
+    if not all(np.all(np.abs(x) < QP_INPUT_LIMIT) for x in data):  # also catches NaN
+        return ForceQPResult(np.full((ns, 3), np.nan), float("inf"), "input out of range")
     a_base = np.hstack([base_jacobians[i].T for i in range(ns)])  # [6, 3 ns]
     p = sp.diags(np.r_[np.full(nf, regularisation), np.ones(6)]).tocsc()
     eq = sp.hstack([sp.csc_matrix(a_base), -sp.identity(6)])
@@ -91,19 +98,22 @@ def solve_force_qp(
     lower = np.r_[base_rnea, np.zeros(cone.shape[0])]
     upper = np.r_[base_rnea, np.full(cone.shape[0], np.inf)]
     solver = osqp.OSQP()
-    solver.setup(
-        p,
-        np.zeros(nf + 6),
-        a_all,
-        lower,
-        upper,
-        verbose=False,
-        eps_abs=1e-10,
-        eps_rel=1e-10,
-        max_iter=50000,
-        polishing=True,
-    )
-    result = solver.solve(raise_error=False)
+    try:
+        solver.setup(
+            p,
+            np.zeros(nf + 6),
+            a_all,
+            lower,
+            upper,
+            verbose=False,
+            eps_abs=1e-10,
+            eps_rel=1e-10,
+            max_iter=50000,
+            polishing=True,
+        )
+        result = solver.solve(raise_error=False)
+    except (ValueError, osqp.OSQPException) as error:  # data OSQP refuses: no forces found
+        return ForceQPResult(np.full((ns, 3), np.nan), float("inf"), f"OSQP error {error}")
     status = str(result.info.status)
     if result.x is None or not np.all(np.isfinite(result.x)):
         return ForceQPResult(np.full((ns, 3), np.nan), float("inf"), status)
