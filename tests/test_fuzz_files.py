@@ -44,7 +44,8 @@ def arrays(draw, max_dims=3, max_side=6):
     dtype = draw(st.sampled_from(DTYPES))
     out = draw(hnp.arrays(dtype, shape, elements=_values(dtype)))
     if out.size and np.issubdtype(dtype, np.floating) and draw(st.booleans()):
-        out.flat[draw(st.integers(0, out.size - 1))] = draw(st.sampled_from(SPECIAL))
+        with np.errstate(over="ignore"):  # 1e300 as float32 is inf, as intended
+            out.flat[draw(st.integers(0, out.size - 1))] = draw(st.sampled_from(SPECIAL))
     return out
 
 

@@ -57,11 +57,7 @@ def read_npz(path: str | Path, what: str) -> dict[str, NDArray]:
         with np.load(file, allow_pickle=False) as data:
             return {key: np.asarray(data[key]) for key in data.files}
     except _READ_ERRORS as exc:
-        raise InputFileError(
-            file,
-            f"the {what} file is truncated or corrupt ({type(exc).__name__}: {exc})",
-            hint="write it again",
-        ) from exc
+        raise _corrupt(file, what, exc) from exc
 
 
 def read_npy(path: str | Path, what: str) -> NDArray:
@@ -76,8 +72,12 @@ def read_npy(path: str | Path, what: str) -> NDArray:
     try:
         return np.asarray(np.load(file, allow_pickle=False))
     except _READ_ERRORS as exc:
-        raise InputFileError(
-            file,
-            f"the {what} file is truncated or corrupt ({type(exc).__name__}: {exc})",
-            hint="write it again",
-        ) from exc
+        raise _corrupt(file, what, exc) from exc
+
+
+def _corrupt(file: Path, what: str, exc: BaseException) -> InputFileError:
+    return InputFileError(
+        file,
+        f"the {what} file is truncated or corrupt ({type(exc).__name__}: {exc})",
+        hint="write it again",
+    )

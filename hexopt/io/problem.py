@@ -150,13 +150,23 @@ def load_problem(path: str | Path) -> Problem:
 
     """
     path = Path(path)
+    return problem_from_dict(read_problem_toml(path), path)
+
+
+def read_problem_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a problem file, not yet validated.
+
+    Raises:
+        ProblemFileError: the file does not exist or is not valid TOML.
+
+    """
+    path = Path(path)
     if not path.is_file():
         raise ProblemFileError(path, "no such problem file", hint="see problems/ for examples")
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ProblemFileError(path, f"not a valid TOML file: {exc}") from exc
-    return problem_from_dict(data, path)
 
 
 def problem_from_dict(data: dict[str, Any], path: str | Path) -> Problem:

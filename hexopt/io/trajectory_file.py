@@ -159,7 +159,8 @@ def load_trajectory(path: str | Path) -> Trajectory:
     """Read a file written by :func:`write_trajectory`.
 
     Raises:
-        InputFileError: missing file, not an ``.npz``, or not a hexopt trajectory.
+        InputFileError: missing, empty, truncated or not an ``.npz``; not a hexopt trajectory;
+            or its arrays are malformed (wrong dtype or shape, NaN/inf, times not increasing).
 
     """
     path = Path(path)
@@ -182,7 +183,9 @@ def load_trajectory(path: str | Path) -> Trajectory:
     try:
         trajectory = _from_arrays(arrays)
     except HexoptError as error:
-        raise InputFileError(path, f"malformed trajectory file: {error.message}", hint=_REMAKE)
+        raise InputFileError(
+            path, f"malformed trajectory file: {error.message}", hint=_REMAKE
+        ) from error
     except (KeyError, ValueError, TypeError, IndexError) as exc:
         raise InputFileError(path, f"malformed trajectory file: {exc!r}", hint=_REMAKE) from exc
     problem = trajectory_problem(trajectory)
@@ -243,6 +246,8 @@ def _from_arrays(arrays: dict[str, NDArray]) -> Trajectory:
     provenance = json.loads(str(arrays["provenance"])) if "provenance" in arrays else {}
     if not all(isinstance(x, dict) for x in (settings, solver, provenance)):
         raise TypeError("settings, solver_stats and provenance must be JSON objects")
+    if not all(isinstance(v, str) for v in provenance.values()):
+        raise TypeError("provenance values must be strings (paths and hashes)")
     return Trajectory(
         knots=knots,
         dense=dense,

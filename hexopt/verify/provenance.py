@@ -16,19 +16,13 @@ The file's own claims are then reconciled with them (:func:`hexopt.verify.physic
 from __future__ import annotations
 
 import hashlib
-import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from hexopt.errors import InputFileError
+from hexopt.io.problem import read_problem_toml
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.verify.physics import PhysicsLimits
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 
 def file_sha256(path: str | Path) -> str:
@@ -60,17 +54,10 @@ def problem_settings(path: str | Path) -> dict[str, Any]:
     """The ``[trajopt]`` table of a problem file (read as TOML, not through the optimiser).
 
     Raises:
-        InputFileError: the file is missing or not valid TOML.
+        ProblemFileError: the file is missing or not valid TOML.
 
     """
-    file = Path(path)
-    if not file.is_file():
-        raise InputFileError(file, "no such problem file", hint="check the --problem path")
-    try:
-        data = tomllib.loads(file.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputFileError(file, f"not a valid TOML file: {exc}") from exc
-    table = data.get("trajopt", {})
+    table = read_problem_toml(path).get("trajopt", {})
     return table if isinstance(table, dict) else {}
 
 
@@ -107,7 +94,7 @@ def trusted_limits(
         ``(limits, source)``: ``source`` says in words where the limits came from.
 
     Raises:
-        InputFileError: ``problem`` is missing or not TOML.
+        ProblemFileError: ``problem`` is missing or not TOML.
         ConfigError: a setting is out of range.
 
     """

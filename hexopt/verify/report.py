@@ -127,7 +127,9 @@ class VerificationReport:
         if not self.solver:
             return "solver: the file records no solver status"
         converged = self.solver.get("converged")
-        verdict = {True: "converged", False: "did NOT converge"}.get(converged, "status unknown")
+        verdict = "status unknown"
+        if isinstance(converged, bool):
+            verdict = "converged" if converged else "did NOT converge"
         name, status = self.solver.get("name", "?"), self.solver.get("status", "?")
         iterations = self.solver.get("iterations", "?")
         return f"solver: {name} {verdict} ({status}, {iterations} iterations)"
