@@ -61,3 +61,7 @@ def test_plan_writes_rejected_file_and_exits_5(tmp_path, capsys):
     report = json.loads((out / "report.json").read_text())
     assert "dense_torque_limits" in json.dumps(report)
     assert "FAILED" in captured.out
+    # the rejected file is tied to its problem by hash: verified alone, it fails the same way
+    assert main(["verify", str(out / "trajectory.rejected.npz"), "--dense", "10"]) == 5
+    alone = capsys.readouterr()
+    assert "content hash matches" in alone.out and "dense_torque_limits" in alone.err

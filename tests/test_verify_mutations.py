@@ -318,30 +318,18 @@ def test_joint_velocity_limits(walk, tmp_path):
     assert name in report["joint_velocity_limits"].where
 
 
-def test_integration_q(walk):
-    """The last knot's joint angle moved 1e-5 rad (and its dense copy with it): only the
-    integration of q fails."""
+@pytest.mark.parametrize(("name", "column"), [("q", 9), ("v", 8)])
+def test_integration_rule_at_the_knots(walk, name, column):
+    """The last knot's joint angle (rate) moved by 1e-5 (and the dense copy's last sample with
+    it, torques, feet and CoM recomputed): only the integration of q (v) fails."""
     robot, _, trajectory = walk
-    q = trajectory.knots.q.copy()
-    q[-1, 9] += 1e-5
-    tampered = _recomputed(robot, trajectory, q=q)
-    dense_q = tampered.dense.q.copy()
-    dense_q[-1] = q[-1]
-    report = _verify(walk, tampered.with_dense(q=dense_q))
-    assert _failed(report) == {"integration_q"}
-
-
-def test_integration_v(walk):
-    """The last knot's joint rate changed by 1e-5 rad/s (and its dense copy): only the
-    integration of v fails."""
-    robot, _, trajectory = walk
-    v = trajectory.knots.v.copy()
-    v[-1, 8] += 1e-5
-    tampered = _recomputed(robot, trajectory, v=v)
-    dense_v = tampered.dense.v.copy()
-    dense_v[-1] = v[-1]
-    report = _verify(walk, tampered.with_dense(v=dense_v))
-    assert _failed(report) == {"integration_v"}
+    values = getattr(trajectory.knots, name).copy()
+    values[-1, column] += 1e-5
+    tampered = _recomputed(robot, trajectory, **{name: values})
+    dense = getattr(tampered.dense, name).copy()
+    dense[-1] = values[-1]
+    report = _verify(walk, tampered.with_dense(**{name: dense}))
+    assert _failed(report) == {f"integration_{name}"}
 
 
 def test_dense_copy_rule(walk):
