@@ -191,6 +191,10 @@ def run_sweep(
     names = [c.name for c in options.configurations]
     problems = [p.stem for p in options.problems]
     records = [r for r in results.records if r.solver in names and r.problem in problems]
-    plot_profiles(records, out / "profiles.png", machine=options.machine)
+    from hexopt.benchmarking import machine_facts
+
+    facts = machine_facts()
+    machine = f"{options.machine} ({facts['nproc']} × {facts['cpu']})"
+    plot_profiles(records, out / "profiles.png", machine=machine)
     write_summary(records, options, out / "summary.md")
     return records
