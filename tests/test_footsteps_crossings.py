@@ -74,8 +74,8 @@ def test_stone_field_removes_about_the_asked_fraction_and_keeps_the_platform():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_random_crossings_stay_in_the_issue_ranges(seed):
-    """Drawn stone fields and trenches keep to issue 10's ranges, the start stance is safe and
-    the goal is beyond the obstacle."""
+    """Drawn stone fields, trenches and bridged trenches keep to their ranges, the start stance
+    is safe and the goal is beyond the obstacle."""
     stones = random_crossing("stones", seed)
     p = stones.params
     assert 0.09 <= p["stone_size"] <= 0.10 and 0.12 <= p["spacing"] <= 0.13
@@ -83,7 +83,9 @@ def test_random_crossings_stay_in_the_issue_ranges(seed):
     ditch = random_crossing("trench", seed)
     assert 0.04 <= ditch.params["gap_width"] <= 0.12 and ditch.params["depth"] == 0.25
     assert ditch.goal.x > ditch.params["start_x"] + ditch.params["gap_width"] + 0.4
-    for crossing in (stones, ditch):
+    detour = random_crossing("detour", seed)
+    assert 0.1 <= detour.params["bridge_y"] <= 0.3 and detour.params["side"] in (-1.0, 1.0)
+    for crossing in (stones, ditch, detour):
         assert cost_at(crossing.terrain, crossing.cost, 0.0, 0.0) == 0.0
     with pytest.raises(ConfigError):
         random_crossing("lava", seed)

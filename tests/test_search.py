@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 
 from hexopt.errors import PlanningError
 from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
-from hexopt.footsteps.crossings import exact_cost, random_crossing, trench
+from hexopt.footsteps.crossings import bridged_trench, exact_cost, random_crossing, trench
 from hexopt.footsteps.geometric_cost import geometric_cost
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.plan import FootstepPlan
@@ -354,3 +354,27 @@ def test_trench_wider_than_the_longest_step_is_reported(robot, geom):
     assert failure.furthest.feet[:, 0].max() < 0.6
     assert failure.stats.nodes_expanded <= opts.max_expansions
     assert "furthest state" in info.value.message and info.value.hint
+
+
+def test_blocked_straight_way_is_walked_around(robot, geom):
+    """A 50 cm trench across the straight way, solid ground beyond y = 0.2 m: the search follows
+    the route over the solid side, turning towards it and back, with every foothold safe."""
+    hm, top = bridged_trench(bridge_y=0.2)
+    cost = exact_cost(hm, top, 0.03)
+    goal = Goal(1.6, 0.0, 0.1)
+    plan = plan_on(robot, geom, hm, goal, cost=cost)
+    check_plan(plan, robot, geom, hm, goal)
+    assert plan.meta["route"] is not None
+    feet = new_footholds(plan)
+    iy, ix = hm.cell_of(feet[:, 0], feet[:, 1])
+    assert (cost[iy, ix] == 0.0).all()
+    yaws = [p.body.rpy[2] for p in plan.phases]
+    assert max(yaws) > 0.2 and min(yaws) < -0.2
+
+
+@pytest.mark.slow
+def test_without_the_route_the_blocked_way_fails(robot, geom):
+    """Without the route (planner.route = false) the same blocked trench stops the search."""
+    hm, top = bridged_trench(bridge_y=0.2)
+    with pytest.raises(PlanningError):
+        plan_on(robot, geom, hm, Goal(1.6, 0.0, 0.1), cost=exact_cost(hm, top, 0.03), route=False)

@@ -130,10 +130,10 @@ def foothold_candidates(
         for dx in (-1, 0, 1):
             if dy == 0 and dx == 0:
                 continue
-            n_score = _shifted(best_score, dy, dx, np.inf)
-            n_iy, n_ix = _shifted(iy, dy, dx, -(10**9)), _shifted(ix, dy, dx, -(10**9))
+            n_score = shifted(best_score, dy, dx, np.inf)
+            n_iy, n_ix = shifted(iy, dy, dx, -(10**9)), shifted(ix, dy, dx, -(10**9))
             close = (n_iy - iy) ** 2 + (n_ix - ix) ** 2 < k * k
-            n_flat = _shifted(flat, dy, dx, np.inf)
+            n_flat = shifted(flat, dy, dx, np.inf)
             cheaper = (n_score < best_score) | ((n_score == best_score) & (n_flat < flat))
             keep &= ~(close & cheaper & np.isfinite(n_score))
     cells = np.stack([iy[keep], ix[keep]], axis=1).astype(np.int64)
@@ -144,7 +144,7 @@ def foothold_candidates(
     return FootholdCandidates(points, cost_a[cells[:, 0], cells[:, 1]][order], cells[order])
 
 
-def _shifted(a: NDArray, dy: int, dx: int, fill: float) -> NDArray:
+def shifted(a: NDArray, dy: int, dx: int, fill: float) -> NDArray:
     """``out[i, j] = a[i + dy, j + dx]`` (``fill`` outside)."""
     out = np.full(a.shape, fill, dtype=float)
     h, w = a.shape

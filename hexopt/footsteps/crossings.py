@@ -24,7 +24,7 @@ from hexopt.terrain.generators import gap, stepping_stones
 from hexopt.terrain.heightmap import HeightMap
 
 #: Families :func:`random_crossing` draws from.
-FAMILIES = ("stones", "trench")
+FAMILIES = ("stones", "trench", "detour")
 
 #: Half side [m] of the solid start platform of a stone field (wider than the robot).
 START_PLATFORM = 0.45
@@ -119,12 +119,35 @@ def trench(
     return hm, hm.heights > -0.5 * depth
 
 
+def bridged_trench(
+    *,
+    bridge_y: float,
+    side: int = 1,
+    gap_width: float = 0.5,
+    depth: float = 0.25,
+    start_x: float = 0.6,
+    length: float = 2.5,
+    width: float = 2.4,
+) -> tuple[HeightMap, NDArray[np.bool_]]:
+    """A trench too wide to cross, except over solid ground beside it; the map and its top.
+
+    The trench ``start_x ≤ x < start_x + gap_width`` covers ``side · y < bridge_y``
+    (``side`` = +1: the bridge is to the left, y > ``bridge_y``; -1: to the right).
+    """
+    hm = gap(length=length, width=width, start_x=start_x, gap_width=gap_width, depth=depth)
+    Y = hm.y_coords[:, None] * np.ones((1, hm.nx))
+    hole = (hm.heights < -0.5 * depth) & (side * Y < bridge_y)
+    name = f"{hm.name}, bridge at {side:+d}·y >= {bridge_y:.3f}"
+    return hm.with_heights(np.where(hole, -depth, 0.0), name=name), ~hole
+
+
 def random_crossing(family: str, seed: int, radius: float = 0.03) -> Crossing:
-    """Draw one crossing of ``family`` ('stones' or 'trench') with issue 10's ranges.
+    """Draw one crossing of ``family`` (one of :data:`FAMILIES`), issue 10's ranges.
 
     Stones: side U(9, 10) cm, pitch U(12, 13) cm, drop U(15, 20) cm, U(20, 25) % missing,
     goal 1.2 m ahead. Trench: width U(4, 12) cm, 25 cm deep, starting U(0.5, 0.7) m ahead,
-    goal 1.4 m ahead.
+    goal 1.4 m ahead. Detour: a 50 cm trench, 25 cm deep, 0.6 m ahead across the straight
+    way, solid beyond ``|y|`` = U(0.1, 0.3) m on a random side; goal 1.6 m ahead.
 
     Raises:
         ConfigError: unknown family.
@@ -148,6 +171,10 @@ def random_crossing(family: str, seed: int, radius: float = 0.03) -> Crossing:
         }
         hm, top = trench(**params)
         goal = Goal(1.4, 0.0, 0.1)
+    elif family == "detour":
+        params = {"bridge_y": float(rng.uniform(0.1, 0.3)), "side": float(rng.choice([-1, 1]))}
+        hm, top = bridged_trench(bridge_y=params["bridge_y"], side=int(params["side"]))
+        goal = Goal(1.6, 0.0, 0.1)
     else:
         raise ConfigError("family", family, f"must be one of {', '.join(FAMILIES)}")
     return Crossing(hm, exact_cost(hm, top, radius), goal, params)

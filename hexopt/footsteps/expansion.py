@@ -34,6 +34,7 @@ from hexopt.footsteps.candidates import FootholdCandidates
 from hexopt.footsteps.frames import planar_rotations, pose_rotations, wrap_angle
 from hexopt.footsteps.lattice import Lattice, body_lattice
 from hexopt.footsteps.options import PlannerOptions
+from hexopt.footsteps.route import Route
 from hexopt.footsteps.state import REASONS, Goal, SearchNode, SearchStats
 from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.support import stability_margins
@@ -93,6 +94,7 @@ class Expansion:
         self.iu = np.triu_indices(n, 1)
         self.window = max(REACH_HALF_EXTENT[0], REACH_HALF_EXTENT[1]) + 0.01
         longest = self.steps.longest_step
+        self.route: Route | None = None  # set per search (FootstepSearch.run)
         self.swing = SwingClearance(terrain, longest, gait.step_height, options.swing_clearance)
 
     # --- geometry helpers ----------------------------------------------------------------------
@@ -164,20 +166,37 @@ class Expansion:
         body[:, 4] = np.clip(np.arctan(slope_y), -MAX_TILT, MAX_TILT)
         body[:, 5] = np.clip(-np.arctan(slope_x), -MAX_TILT, MAX_TILT)
 
-    def _misalignment(
-        self, body: NDArray[np.float64], dist: NDArray[np.float64], goal: Goal
-    ) -> NDArray[np.float64]:
-        """How far ``[B]`` [rad] the poses face away from the goal (or its yaw once close).
+    def _to_go(
+        self, xy: NDArray[np.float64], goal: Goal
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Distance to go [m] and walking direction (unit) ``[B, 2]`` of body positions ``[B, 2]``.
 
-        Far from the goal the body should face the way it walks; the term fades out over the
-        last stride, where the goal's own yaw (if any) takes over.
+        Straight to the goal, or along the route when one guides the search
+        (:mod:`hexopt.footsteps.route`).
         """
-        heading = np.arctan2(goal.y - body[:, 1], goal.x - body[:, 0])
+        xy = np.atleast_2d(xy)
+        if self.route is not None:
+            return self.route.guide(xy)
+        gap = np.array([goal.x, goal.y]) - xy
+        dist = np.linalg.norm(gap, axis=1)
+        return dist, gap / np.maximum(dist, 1e-9)[:, None]
+
+    def _misalignment(
+        self, body: NDArray[np.float64], goal: Goal
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Distance to go ``[B]`` [m] and how far ``[B]`` [rad] the poses face away from it.
+
+        Far from the goal the body should face the way it walks (to the goal or along the
+        route); the term fades out over the last stride, where the goal's own yaw (if any)
+        takes over.
+        """
+        dist, direction = self._to_go(body[:, :2], goal)
+        heading = np.arctan2(direction[:, 1], direction[:, 0])
         fade = np.clip(dist / self.stride, 0.0, 1.0)
         cost = np.abs(wrap_angle(body[:, 3] - heading)) * fade
         if goal.yaw is not None:
             cost = cost + np.abs(wrap_angle(body[:, 3] - goal.yaw)) * (1.0 - fade)
-        return cost
+        return dist, cost
 
     def _heuristic(self, dist: float | NDArray[np.float64], goal: Goal) -> Any:
         return self.opt.w_phase * np.maximum(0.0, dist - goal.tolerance) / self.dmax
@@ -191,7 +210,8 @@ class Expansion:
     # --- expansion -----------------------------------------------------------------------------
 
     def _lattice(self, node: SearchNode, goal: Goal, stride: float, detour: bool) -> Lattice:
-        return body_lattice(node.body, goal, None, self.opt, self.steps, stride, detour)
+        direction = None if self.route is None else self._to_go(node.body[:2], goal)[1][0]
+        return body_lattice(node.body, goal, direction, self.opt, self.steps, stride, detour)
 
     def expand(
         self,
@@ -315,7 +335,7 @@ class Expansion:
             return []
         sm = opt.stability_margin
         kb = bi[keep]
-        dist = np.hypot(goal.x - body[kb, 0], goal.y - body[kb, 1])
+        dist, misaligned = self._misalignment(body[kb], goal)
         parents = [beam[k] for k in parent[kb]]
         g = (
             np.array([n.g for n in beam])[parent[kb]]
@@ -326,7 +346,7 @@ class Expansion:
             * np.abs(wrap_angle(body[kb, 3] - np.array([n.body[3] for n in beam])[parent[kb]]))
             + opt.w_lateral * lateral[kb]
             + opt.w_stretch * stretch[kb]
-            + opt.w_heading * self._misalignment(body[kb], dist, goal)
+            + opt.w_heading * misaligned
         )
         f = g + self._heuristic(dist, goal)
         stats.children_generated += len(keep)
@@ -385,11 +405,11 @@ class Expansion:
         stable = margin >= self.opt.stability_margin
         stats.last_layer[REASONS[3]] += int((ok & ~stable).sum())
         keep = np.flatnonzero(ok & stable)
-        dist = np.hypot(goal.x - body[keep, 0], goal.y - body[keep, 1])
+        dist, misaligned = self._misalignment(body[keep], goal)
         g = node.g + self.opt.w_phase + self.opt.w_lateral * lateral[keep]
         g = g + self.opt.w_stretch * stretch[keep]
         g = g + self.opt.w_turn * np.abs(wrap_angle(body[keep, 3] - node.body[3]))
-        g = g + self.opt.w_heading * self._misalignment(body[keep], dist, goal)
+        g = g + self.opt.w_heading * misaligned
         f = g + self._heuristic(dist, goal)
         order = np.argsort(f, kind="stable")[: self.opt.beam_width]
         stats.children_generated += len(keep)

@@ -63,6 +63,9 @@ class PlannerOptions:
         w_lateral: Weight of a sideways body step, per largest advance.
         w_heading: Weight of facing away from the goal [1/rad] (the body turns to walk
             forwards; near the goal, of differing from the goal's yaw if it has one).
+        route: Where the straight way to the goal crosses ground the body cannot stand over,
+            guide the search along a coarse route around it (it walks and turns toward the
+            route's waypoints; :mod:`hexopt.footsteps.route`).
         refine_body: Refine every body pose with the OSQP body QP after the search.
         reach_resolution: Cell size of the reachable-region grids [m].
 
@@ -98,6 +101,7 @@ class PlannerOptions:
     w_turn: float = 1.0
     w_lateral: float = 0.5
     w_heading: float = 2.0
+    route: bool = True
     refine_body: bool = True
     reach_resolution: float = 0.01
 
@@ -138,8 +142,9 @@ class PlannerOptions:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise ConfigError(f"planner.{name}", value, "must be an integer >= 0")
-        if not isinstance(self.refine_body, bool):
-            raise ConfigError("planner.refine_body", self.refine_body, "must be true or false")
+        for name in ("route", "refine_body"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"planner.{name}", getattr(self, name), "must be true or false")
 
     @staticmethod
     def from_dict(table: dict[str, Any], source: str | Path = "<planner>") -> PlannerOptions:

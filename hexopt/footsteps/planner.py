@@ -69,6 +69,7 @@ def plan_footsteps(
     plan.meta.update(
         longest_steps=[round(float(v), 4) for v in search.steps.longest],
         stride_levels=[round(v, 4) for v in search.steps.levels],
+        route=None if search.route is None else search.route.waypoints.round(3).tolist(),
         candidates=len(cands),
         time_candidates=t1 - t0,
         time_search=t2 - t1,

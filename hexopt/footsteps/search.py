@@ -16,6 +16,14 @@ layers after repeated dead ends without progress, and never revisiting a state. 
 stops — never loops — after ``max_backtracks`` backtracks, ``max_expansions`` expansions or
 when no layer has children left, and then reports how far it got and why.
 
+**Step length and turning.** Each layer is expanded at the nominal stride first and, only when
+no child gets closer to the goal, again at longer stride levels (longer body advances, the
+lattice's detour turns and sideways steps); swing legs may always step as far as their own
+reach allows, at a cost per extra length (:mod:`hexopt.footsteps.step_length`). Where the
+straight way to the goal is blocked, a coarse route computed before the search
+(:mod:`hexopt.footsteps.route`) replaces the straight-line distance and direction, so the
+body walks and turns around the obstacle.
+
 The expansion of one phase (lattice, candidates, constraints, costs) is in
 :mod:`hexopt.footsteps.expansion`; states and failure reports in :mod:`hexopt.footsteps.state`.
 """
@@ -31,6 +39,7 @@ from numpy.typing import NDArray
 from hexopt.errors import PlanningError
 from hexopt.footsteps.expansion import Expansion
 from hexopt.footsteps.frames import planar_rotations
+from hexopt.footsteps.route import Route, find_route, passability
 from hexopt.footsteps.state import (
     REASONS,
     Goal,
@@ -89,7 +98,7 @@ class FootstepSearch(Expansion):
         feet = np.column_stack([xy, z])
         body = np.array([x, y, 0.0, yaw, 0.0, 0.0])
         self._attitude(body[None], feet)
-        dist = float(np.hypot(goal.x - x, goal.y - y))
+        dist = float(self._to_go(np.array([x, y]), goal)[0][0])
         node = SearchNode(0, feet, self._foot_costs(feet), body, 0.0, 0.0, np.inf, dist)
         local = self._local(feet[None], body[None])[0]
         reach_ok = geom.reach.contains(self.legs, local)
@@ -113,6 +122,13 @@ class FootstepSearch(Expansion):
         node.margin = margin
         node.f = self._heuristic(dist, goal)
         return node
+
+    def _find_route(self, start: tuple[float, float, float], goal: Goal) -> Route | None:
+        """The body route around impassable ground, or None where the straight way is open."""
+        safe = self.valid & (self.cost <= self.opt.max_foothold_cost)
+        reach = self.steps.longest / 2
+        passable = passability(self.terrain, safe, self.geom.nominal_feet[:, :2], reach)
+        return find_route(self.terrain, passable, (start[0], start[1]), (goal.x, goal.y))
 
     def _foot_costs(self, feet: NDArray[np.float64]) -> NDArray[np.float64]:
         iy, ix = self.terrain.cell_of(feet[:, 0], feet[:, 1])
@@ -142,6 +158,7 @@ class FootstepSearch(Expansion):
                 furthest=SearchFailure("goal off the map", None, SearchStats(), np.nan),
                 hint="move [goal] onto the map (the feet need a leg span of map around it)",
             )
+        self.route = self._find_route(start, goal) if self.opt.route else None
         node = self.start_node(*start, goal)
         stats = SearchStats()
         if self._at_goal(np.array(node.dist), np.array(node.body[3]), goal):
