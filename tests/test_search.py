@@ -264,6 +264,31 @@ def test_shipped_problems_are_plannable(robot, path):
     check_plan(plan, robot, LegGeometry.from_robot(robot), hm, problem.goal)
 
 
+TUNED = [p for p in SHIPPED if "stride" in p.read_text()]
+
+
+@pytest.mark.parametrize("path", TUNED, ids=lambda p: p.stem)
+def test_shipped_problems_plan_without_their_tuned_stride(robot, path):
+    """The shipped problems that set a longer planner.stride (gap, stairs, stepping stones)
+    also plan at the default stride, the search stretching the steps it needs."""
+    from dataclasses import replace
+
+    from hexopt.io.problem import load_problem
+
+    assert TUNED, "no shipped problem tunes the stride"
+    problem = load_problem(path)
+    hm = problem.build_terrain()
+    gait = make_gait(problem.gait, robot.leg_names, robot.hip_positions)
+    options = replace(problem.planner, stride=None)
+    start = (problem.start.x, problem.start.y, problem.start.yaw)
+    cost = geometric_cost(hm, floor=-0.05)
+    plan = plan_footsteps(hm, cost, None, LegGeometry.from_robot(robot), gait, start,
+                          problem.goal, options)  # fmt: skip
+    check_plan(plan, robot, LegGeometry.from_robot(robot), hm, problem.goal)
+    assert plan.meta["stride"] < problem.planner.stride
+    assert plan.meta["longest_step"] > plan.meta["stride"]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_shipped_problems_plan_with_the_learned_cost_map(robot, path):
