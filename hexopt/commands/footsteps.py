@@ -94,7 +94,9 @@ def run(args: argparse.Namespace) -> int:
         f"{problem.name}: {len(plan.phases)} phases ({gait.name}), {plan.duration:.2f} s of "
         f"walking; search {meta['time_search']:.3f} s, {meta['nodes_expanded']} nodes expanded, "
         f"{meta['backtracks']} backtracks; min stability margin "
-        f"{meta['min_stability_margin']:.3f} m; terrain + cost map {t1 - t0:.1f} s\n"
+        f"{meta['min_stability_margin']:.3f} m; longest step {meta['longest_step']:.3f} m "
+        f"(stride {meta['stride']:.3f} m{', routed round blocked ground' if meta['route'] else ''}"
+        f"); terrain + cost map {t1 - t0:.1f} s\n"
         f"wrote {out / 'plan.json'}, {out / 'terrain.npz'}, {out / 'plan.png'}"
     )
     return 0

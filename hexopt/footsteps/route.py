@@ -154,12 +154,10 @@ def passability(
 
     """
     res = terrain.resolution
-    near = []
-    for r in np.asarray(radii, dtype=float):
-        k = int(np.ceil(r / res))
-        o = np.arange(-k, k + 1)
-        disk = o[:, None] ** 2 + o[None, :] ** 2 <= (r / res) ** 2
-        near.append(ndimage.binary_dilation(safe, structure=disk) if safe.any() else safe)
+    if not safe.any():
+        return np.zeros((len(HEADINGS), *terrain.shape), bool)
+    gap = ndimage.distance_transform_edt(~safe) * res  # distance [m] to the nearest safe cell
+    near = [gap <= r + 1e-9 for r in np.asarray(radii, dtype=float)]
     out = np.ones((len(HEADINGS), *terrain.shape), bool)
     for h, yaw in enumerate(HEADINGS):
         c, s = np.cos(yaw), np.sin(yaw)

@@ -1,13 +1,14 @@
 """``hexopt bench crossings``: footstep-search success on stone fields and trenches.
 
 Setup: for each family of :func:`hexopt.footsteps.crossings.random_crossing` (stones: 9–10 cm
-stones, 12–13 cm pitch, 15–20 cm drops, 20–25 % missing; trench: 4–12 cm wide, 25 cm deep)
+stones, 12–13 cm pitch, 15–20 cm drops, 20–25 % missing; trench: 4–12 cm wide, 25 cm deep;
+with ``--families ... detour``: a 50 cm trench with solid ground to one side)
 and each of ``--seeds`` seeds, the terrain and its exact-geometry cost map (safe = every point
 within 3 cm on a top face), so a failure is the search's, not the cost map's. The Snake
 Monster with a tripod gait plans from (0, 0) to the far side with :func:`plan_footsteps`,
 once with the default planner options (adaptive step length) and once with the **baseline**
-in the same job: the fixed nominal stride of before the adaptive search
-(``stretch_levels = 0``, ``max_stride = stride``), optionally a fixed ``--baseline-stride``.
+in the same job: the search as it was before adaptive steps and routes (``stretch_levels =
+0``, ``max_stride = stride``, ``route = false``) at the nominal stride or ``--baseline-stride``.
 Reported per family and configuration: success rate, median and max search time, mean
 phases, longest step taken; and the time ratio adaptive / baseline over the seeds both
 solved. The machine may be shared: compare ratios from one job.
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     fixed = args.baseline_stride if args.baseline_stride is not None else geom.default_stride()
     configs = {
         "adaptive": PlannerOptions(),
-        "baseline": PlannerOptions(stride=fixed, max_stride=fixed, stretch_levels=0),
+        "baseline": PlannerOptions(stride=fixed, max_stride=fixed, stretch_levels=0, route=False),
     }
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     families: dict[str, Any] = {}
