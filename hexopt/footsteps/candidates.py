@@ -144,6 +144,31 @@ def foothold_candidates(
     return FootholdCandidates(points, cost_a[cells[:, 0], cells[:, 1]][order], cells[order])
 
 
+def best_and_furthest(
+    score: NDArray[np.float64], ahead: NDArray[np.float64], k: int
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Per pose and leg, the ``k - 1`` best-scoring candidates and the one furthest ahead.
+
+    The furthest-ahead choice keeps long steps (over a gap) in play when nearer cheap
+    footholds would fill every slot.
+
+    Args:
+        score: ``[B, L, C]`` candidate scores (inf: not allowed).
+        ahead: ``[B, L, C]`` how far ahead [m] each candidate is (base-frame x).
+        k: Choices per pose and leg.
+
+    Returns:
+        ``[B, L, K]`` indices into the last axis and their scores.
+    """
+    n = score.shape[2]
+    best = min(max(k - 1, 1), n)
+    top = np.argpartition(score, best - 1, axis=2)[..., :best]
+    if k >= 2 and n > best:
+        far = np.argmax(np.where(np.isfinite(score), ahead, -np.inf), axis=2)[..., None]
+        top = np.concatenate([top, far], axis=2)
+    return top, np.take_along_axis(score, top, axis=2)
+
+
 def shifted(a: NDArray, dy: int, dx: int, fill: float) -> NDArray:
     """``out[i, j] = a[i + dy, j + dx]`` (``fill`` outside)."""
     out = np.full(a.shape, fill, dtype=float)

@@ -30,8 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import PlanningError
-from hexopt.footsteps.candidates import FootholdCandidates
-from hexopt.footsteps.frames import planar_rotations, pose_rotations, wrap_angle
+from hexopt.footsteps.candidates import FootholdCandidates, best_and_furthest
+from hexopt.footsteps.frames import fit_to_feet, planar_rotations, pose_rotations, wrap_angle
 from hexopt.footsteps.lattice import Lattice, body_lattice
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.route import Route
@@ -146,25 +146,8 @@ class Expansion:
         return out
 
     def _attitude(self, body: NDArray[np.float64], feet: NDArray[np.float64]) -> None:
-        """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet.
-
-        The body is parallel to the plane fitted through ``feet`` (tilt clipped to
-        ``MAX_TILT``), its height ``body_height`` above that plane, lowered by half the depth
-        of the lowest foot below the plane (a leg reaches further up than down).
-        """
-        design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
-        normal = design.T @ design
-        if abs(np.linalg.det(normal)) < 1e-12:
-            a, b, c = 0.0, 0.0, float(feet[:, 2].mean())
-        else:
-            a, b, c = np.linalg.solve(normal, design.T @ feet[:, 2])
-        low = min(0.0, float((feet[:, 2] - design @ np.array([a, b, c])).min()))
-        yaw = body[:, 3]
-        slope_x = a * np.cos(yaw) + b * np.sin(yaw)
-        slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
-        body[:, 2] = a * body[:, 0] + b * body[:, 1] + c + self.geom.body_height + 0.5 * low
-        body[:, 4] = np.clip(np.arctan(slope_y), -MAX_TILT, MAX_TILT)
-        body[:, 5] = np.clip(-np.arctan(slope_x), -MAX_TILT, MAX_TILT)
+        """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet."""
+        fit_to_feet(body, feet, self.geom.body_height, MAX_TILT)
 
     def _to_go(
         self, xy: NDArray[np.float64], goal: Goal
@@ -279,18 +262,20 @@ class Expansion:
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
         step += (pts[None, ..., 1] - old[:, :, None, 1]) ** 2
         ok &= step <= limits[None, :, None] ** 2
-        # The swing arc depends on the old and new footholds only: once per beam node.
-        lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
-        clear = self.swing.clears(lifts, np.broadcast_to(pts, (len(beam), *pts.shape)))
-        ok &= clear[parent]
         ok &= local[..., 1] * geom.side[S][None, :, None] >= 0.5 * opt.min_foot_distance
+        # The swing arc depends on the old and new footholds only: once per beam node, and
+        # only for the footholds some pose of that node still accepts.
+        need = np.zeros((len(beam), *ok.shape[1:]), bool)
+        np.logical_or.at(need, parent, ok)
+        lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
+        ok &= self.swing.clears_where(lifts, pts, need)[parent]
         nom = geom.nominal_feet[S]
         dev = (local[..., 0] - nom[None, :, None, 0]) ** 2
         dev += (local[..., 1] - nom[None, :, None, 1]) ** 2
         score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score += opt.w_stretch * self.steps.step_cost(np.sqrt(step))
         score = np.where(ok, score, np.inf)
-        top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
+        top, top_score = best_and_furthest(score, local[..., 0], opt.candidates_per_leg)
         K = top.shape[2]
         no_foot = ~np.isfinite(top_score.min(axis=2)).all(axis=1) & stance_ok
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
@@ -365,23 +350,6 @@ class Expansion:
             )  # fmt: skip
             for o in order
         ]
-
-    @staticmethod
-    def _choices(
-        score: NDArray[np.float64], ahead: NDArray[np.float64], k: int
-    ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-        """Per pose and leg, the ``k - 1`` best-scoring candidates and the one furthest ahead.
-
-        The furthest-ahead choice keeps long steps (over a gap) in play when nearer cheap
-        footholds would fill every slot. Returns ``[B, L, K]`` indices and their scores.
-        """
-        n = score.shape[2]
-        best = min(max(k - 1, 1), n)
-        top = np.argpartition(score, best - 1, axis=2)[..., :best]
-        if k >= 2 and n > best:
-            far = np.argmax(np.where(np.isfinite(score), ahead, -np.inf), axis=2)[..., None]
-            top = np.concatenate([top, far], axis=2)
-        return top, np.take_along_axis(score, top, axis=2)
 
     def _all_stance_children(
         self, node: SearchNode, goal: Goal, stats: SearchStats, stride: float, detour: bool

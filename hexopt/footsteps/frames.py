@@ -45,3 +45,27 @@ def planar_rotations(yaw: NDArray[np.float64]) -> NDArray[np.float64]:
     """``[..., 2, 2]`` planar rotations by ``yaw`` [rad]."""
     c, s = np.cos(yaw), np.sin(yaw)
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def fit_to_feet(
+    body: NDArray[np.float64], feet: NDArray[np.float64], body_height: float, max_tilt: float
+) -> None:
+    """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet.
+
+    The body is parallel to the plane fitted through ``feet`` (tilt clipped to
+    ``max_tilt`` [rad]), its height ``body_height`` above that plane, lowered by half the depth
+    of the lowest foot below the plane (a leg reaches further up than down).
+    """
+    design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
+    normal = design.T @ design
+    if abs(np.linalg.det(normal)) < 1e-12:
+        a, b, c = 0.0, 0.0, float(feet[:, 2].mean())
+    else:
+        a, b, c = np.linalg.solve(normal, design.T @ feet[:, 2])
+    low = min(0.0, float((feet[:, 2] - design @ np.array([a, b, c])).min()))
+    yaw = body[:, 3]
+    slope_x = a * np.cos(yaw) + b * np.sin(yaw)
+    slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
+    body[:, 2] = a * body[:, 0] + b * body[:, 1] + c + body_height + 0.5 * low
+    body[:, 4] = np.clip(np.arctan(slope_y), -max_tilt, max_tilt)
+    body[:, 5] = np.clip(-np.arctan(slope_x), -max_tilt, max_tilt)

@@ -57,3 +57,19 @@ class SwingClearance:
         iy = np.clip(np.rint((line[..., 1] - t.origin[1]) / t.resolution), 0, t.ny - 1)
         ground = self.tall[iy.astype(np.int64), ix.astype(np.int64)]
         return (ground <= z - self.clearance * bump).all(axis=-1)
+
+    def clears_where(
+        self, lift: NDArray[np.float64], land: NDArray[np.float64], need: NDArray[np.bool_]
+    ) -> NDArray[np.bool_]:
+        """Whether swings from ``lift [N, L, 3]`` to ``land [L, C, 3]`` clear, where ``need``.
+
+        Returns:
+            ``[N, L, C]``: the arc check where ``need [N, L, C]`` is True, False elsewhere
+            (unchecked), so only the swings still in question cost anything.
+        """
+        node, leg, cand = np.nonzero(need)
+        out = np.zeros(need.shape, bool)
+        if len(node):
+            arcs = self.clears(lift[node, leg][:, None], land[leg, cand][:, None, None])
+            out[node, leg, cand] = arcs[:, 0, 0]
+        return out
