@@ -121,7 +121,8 @@ def plan_from_search(
         "n_phases": len(phases),
         "stride": result.stride,
         "longest_step": float(steps.max()) if len(steps) else 0.0,
-        "steps_beyond_stride": int((steps > result.stride + 1e-6).sum()),
+        # Steps longer than the stride by more than a grid cell's rounding (1 cm).
+        "stretched_steps": int((steps > result.stride + 0.01).sum()),
         "nodes_expanded": stats.nodes_expanded,
         "children_generated": stats.children_generated,
         "backtracks": stats.backtracks,

@@ -36,6 +36,9 @@ HEADINGS = tuple(np.linspace(-np.pi, np.pi, 8, endpoint=False))
 #: Cell size [m] of the route grid (coarser than the height map: the route only guides).
 ROUTE_CELL = 0.02
 
+#: Cell size [m] of the table of waypoints in line of sight.
+VISIBILITY_CELL = 0.04
+
 
 @dataclass(frozen=True, eq=False)
 class Route:
@@ -51,6 +54,8 @@ class Route:
         to_go: ``[my, mx]`` route distance [m] from each cell of the coarse grid to the goal
             (Dijkstra; inf where no passable path leads).
         cell: Cell size [m] of ``to_go``.
+        visible: ``[my, mx, n]`` whether each waypoint is in line of sight from each coarse
+            cell (computed once, so guiding a state is a look-up).
 
     """
 
@@ -61,6 +66,7 @@ class Route:
     resolution: float
     to_go: NDArray[np.float64]
     cell: float
+    visible: NDArray[np.bool_]
 
     def guide(self, xy: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Distance to go [m] and walking direction (unit ``[B, 2]``) of body positions.
@@ -93,14 +99,20 @@ class Route:
         norm = np.linalg.norm(direction, axis=1, keepdims=True)
         return dist, direction / np.maximum(norm, 1e-9)
 
+    def _cells(self, xy: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Nearest coarse cells ``(iy, ix)`` of positions ``[B, 2]`` [m] (clipped to the grid)."""
+        my, mx = self.to_go.shape
+        ix = np.clip(np.rint((xy[:, 0] - self.origin[0]) / self.cell), 0, mx - 1).astype(int)
+        iy = np.clip(np.rint((xy[:, 1] - self.origin[1]) / self.cell), 0, my - 1).astype(int)
+        return iy, ix
+
     def _descent(self, xy: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
         """Coarse-grid distance to go ``[B]`` and the direction ``[B, 2]`` to its lowest cell.
 
         The lowest of the 8 neighbours and the cell itself (zero direction if that is it).
         """
         my, mx = self.to_go.shape
-        ix = np.clip(np.rint((xy[:, 0] - self.origin[0]) / self.cell), 0, mx - 1).astype(int)
-        iy = np.clip(np.rint((xy[:, 1] - self.origin[1]) / self.cell), 0, my - 1).astype(int)
+        iy, ix = self._cells(xy)
         offsets = np.array([(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
         ny_ = np.clip(iy[:, None] + offsets[None, :, 0], 0, my - 1)
         nx_ = np.clip(ix[:, None] + offsets[None, :, 1], 0, mx - 1)
@@ -110,8 +122,9 @@ class Route:
         return self.to_go[iy, ix], direction
 
     def _visible(self, xy: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """``[B, n]`` whether the segment from each position to each waypoint is passable."""
-        return segments_passable(self.passable, self.origin, self.resolution, xy, self.waypoints)
+        """``[B, n]`` whether each waypoint is in line of sight from each position's cell."""
+        iy, ix = self._cells(xy)
+        return self.visible[iy, ix]
 
 
 def segments_passable(
@@ -217,7 +230,34 @@ def find_route(
     waypoints = _shortcut(points, passable, origin, res)[1:]  # the start is not a waypoint
     legs = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
     remaining = np.concatenate([np.cumsum(legs[::-1])[::-1], [0.0]])
-    return Route(passable, waypoints, remaining, origin, res, dist.reshape(ny, nx), cell)
+    visible = _visibility(passable, origin, res, waypoints, (ny, nx), cell)
+    to_go = dist.reshape(ny, nx)
+    return Route(passable, waypoints, remaining, origin, res, to_go, cell, visible)
+
+
+def _visibility(
+    passable: NDArray[np.bool_],
+    origin: NDArray[np.float64],
+    res: float,
+    waypoints: NDArray[np.float64],
+    shape: tuple[int, int],
+    cell: float,
+) -> NDArray[np.bool_]:
+    """``[*shape, n]`` line of sight from each coarse cell to each waypoint.
+
+    Computed on a ``VISIBILITY_CELL`` grid and spread to the ``cell`` grid (nearest).
+    """
+    my, mx = shape
+    k = max(1, int(round(VISIBILITY_CELL / cell)))
+    sy, sx = -(-my // k), -(-mx // k)
+    xs, ys = origin[0] + k * cell * np.arange(sx), origin[1] + k * cell * np.arange(sy)
+    centres = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    chunks = np.array_split(centres, max(1, len(centres) // 500))
+    seen = np.concatenate([segments_passable(passable, origin, res, c, waypoints) for c in chunks])
+    seen = seen.reshape(sy, sx, len(waypoints))
+    iy = np.minimum(np.rint(np.arange(my) / k).astype(int), sy - 1)
+    ix = np.minimum(np.rint(np.arange(mx) / k).astype(int), sx - 1)
+    return seen[iy[:, None], ix[None, :]]
 
 
 def _shortcut(

@@ -10,7 +10,8 @@ once with the default planner options (adaptive step length) and once with the *
 in the same job: the search as it was before adaptive steps and routes (``stretch_levels =
 0``, ``max_stride = stride``, ``route = false``) at the nominal stride or ``--baseline-stride``.
 Reported per family and configuration: success rate, median and max search time, mean
-phases, longest step taken; and the time ratio adaptive / baseline over the seeds both
+phases, longest step taken, mean number of steps stretched beyond the stride (+1 cm), how many
+plans followed a route; and the time ratio adaptive / baseline over the seeds both
 solved. The machine may be shared: compare ratios from one job.
 """
 
@@ -75,6 +76,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                         result = {
                             "seed": seed, "ok": True, "phases": len(plan.phases),
                             "longest_step_m": plan.meta["longest_step"],
+                            "stretched_steps": plan.meta["stretched_steps"],
+                            "routed": plan.meta["route"] is not None,
                         }  # fmt: skip
                     except PlanningError as error:
                         result = {"seed": seed, "ok": False, "error": error.message[:160]}
@@ -103,6 +106,10 @@ def _summary(runs: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
             "max_time_s": max(times),
             "mean_phases": statistics.mean(r["phases"] for r in ok) if ok else None,
             "longest_step_m": max((r["longest_step_m"] for r in ok), default=None),
+            "mean_stretched_steps": statistics.mean(r["stretched_steps"] for r in ok)
+            if ok
+            else None,
+            "routed": sum(r["routed"] for r in ok),
             "failed_seeds": [r["seed"] for r in results if not r["ok"]],
         }
     both = [
