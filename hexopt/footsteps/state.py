@@ -117,9 +117,11 @@ def failure_hint(stats: SearchStats) -> str:
     if stats.dead_ends[worst] == 0:
         return "the goal may be too far or the beam too narrow: raise planner.beam_width"
     return {
-        REASONS[0]: "a foot was left behind: no safe foothold within planner.stride ahead "
-        "(a gap or unsafe patch too wide?), or the body cannot follow the terrain height",
-        REASONS[1]: "no safe cell within reach: the gap or rough patch is wider than a stride",
+        REASONS[0]: "a foot was left behind: no safe foothold within its longest step ahead "
+        "(a gap or unsafe patch wider than the leg reaches, or planner.max_stride too short?), "
+        "or the body cannot follow the terrain height",
+        REASONS[1]: "no safe cell within reach: the gap or rough patch is wider than a leg's "
+        "longest step",
         REASONS[2]: "lower planner.min_foot_distance or raise candidates_per_leg",
         REASONS[3]: "lower planner.stability_margin or use a gait with more feet down",
     }[worst]
