@@ -4,14 +4,15 @@
 (:mod:`hexopt.footsteps.lattice`: advances toward the goal up to the stride level's, sideways
 offsets, a yaw step toward the goal heading; parallel to the plane of the feet, at the nominal
 height above it, lowered for a foot below it); the stance feet must stay reachable from the new
-pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map value +
-distance from its nominal foothold + stretch cost; within the leg's longest step of its old
+pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map value
++ distance from its nominal foothold + stretch cost; within the leg's longest step of its old
 foothold, :mod:`hexopt.footsteps.step_length`; step height ≤ ``max_step_height``; the swing arc
-clears the terrain; the foot stays on its own side); every combination is checked for foot spacing ≥
-``min_foot_distance``, no crossing of neighbouring legs, and static stability: the centre of mass at
-the new pose is inside the support polygon of phase ``k``'s stance feet *and* of phase ``k+1``'s
-(with the new footholds) by ``stability_margin`` — the body moves in a straight line inside phase
-``k+1``'s polygon, which is convex, so the robot may freeze at any instant without tipping.
+clears the terrain; the foot stays on its own side); every combination is checked for foot
+spacing ≥ ``min_foot_distance``, no crossing of neighbouring legs, and static stability: the
+centre of mass at the new pose is inside the support polygon of phase ``k``'s stance feet *and*
+of phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in a
+straight line inside phase ``k+1``'s polygon, which is convex, so the robot may freeze at any
+instant without tipping.
 
 **Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
 ``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
