@@ -4,14 +4,15 @@
 (:mod:`hexopt.footsteps.lattice`: advances toward the goal up to the stride level's, sideways
 offsets, a yaw step toward the goal heading; parallel to the plane of the feet, at the nominal
 height above it, lowered for a foot below it); the stance feet must stay reachable from the new
-pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map value +
-distance from its nominal foothold + stretch cost; within the leg's longest step of its old
+pose; each swing leg takes its ``candidates_per_leg`` best reachable candidates (cost-map value
++ distance from its nominal foothold + stretch cost; within the leg's longest step of its old
 foothold, :mod:`hexopt.footsteps.step_length`; step height ≤ ``max_step_height``; the swing arc
-clears the terrain; the foot stays on its own side); every combination is checked for foot spacing ≥
-``min_foot_distance``, no crossing of neighbouring legs, and static stability: the centre of mass at
-the new pose is inside the support polygon of phase ``k``'s stance feet *and* of phase ``k+1``'s
-(with the new footholds) by ``stability_margin`` — the body moves in a straight line inside phase
-``k+1``'s polygon, which is convex, so the robot may freeze at any instant without tipping.
+clears the terrain; the foot stays on its own side); every combination is checked for foot
+spacing ≥ ``min_foot_distance``, no crossing of neighbouring legs, and static stability: the
+centre of mass at the new pose is inside the support polygon of phase ``k``'s stance feet *and*
+of phase ``k+1``'s (with the new footholds) by ``stability_margin`` — the body moves in a
+straight line inside phase ``k+1``'s polygon, which is convex, so the robot may freeze at any
+instant without tipping.
 
 **Cost** of a phase: ``w_phase`` (effort/time) + ``w_foothold`` · Σ new foothold costs +
 ``w_nominal`` · Σ squared distance from the nominal footholds / (stride/2)² + ``w_stability``
@@ -30,10 +31,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import PlanningError
-from hexopt.footsteps.candidates import FootholdCandidates
-from hexopt.footsteps.frames import planar_rotations, pose_rotations, wrap_angle
+from hexopt.footsteps.candidates import FootholdCandidates, best_and_furthest
+from hexopt.footsteps.frames import fit_to_feet, planar_rotations, pose_rotations, wrap_angle
 from hexopt.footsteps.lattice import Lattice, body_lattice
 from hexopt.footsteps.options import PlannerOptions
+from hexopt.footsteps.route import Route
 from hexopt.footsteps.state import REASONS, Goal, SearchNode, SearchStats
 from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.support import stability_margins
@@ -93,6 +95,7 @@ class Expansion:
         self.iu = np.triu_indices(n, 1)
         self.window = max(REACH_HALF_EXTENT[0], REACH_HALF_EXTENT[1]) + 0.01
         longest = self.steps.longest_step
+        self.route: Route | None = None  # set per search (FootstepSearch.run)
         self.swing = SwingClearance(terrain, longest, gait.step_height, options.swing_clearance)
 
     # --- geometry helpers ----------------------------------------------------------------------
@@ -144,40 +147,40 @@ class Expansion:
         return out
 
     def _attitude(self, body: NDArray[np.float64], feet: NDArray[np.float64]) -> None:
-        """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet.
+        """Fill height, roll and pitch of poses ``body [B, 6]`` (in place) from the feet."""
+        fit_to_feet(body, feet, self.geom.body_height, MAX_TILT)
 
-        The body is parallel to the plane fitted through ``feet`` (tilt clipped to
-        ``MAX_TILT``), its height ``body_height`` above that plane, lowered by half the depth
-        of the lowest foot below the plane (a leg reaches further up than down).
+    def _to_go(
+        self, xy: NDArray[np.float64], goal: Goal
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Distance to go [m] and walking direction (unit) ``[B, 2]`` of body positions ``[B, 2]``.
+
+        Straight to the goal, or along the route when one guides the search
+        (:mod:`hexopt.footsteps.route`).
         """
-        design = np.column_stack([feet[:, 0], feet[:, 1], np.ones(len(feet))])
-        normal = design.T @ design
-        if abs(np.linalg.det(normal)) < 1e-12:
-            a, b, c = 0.0, 0.0, float(feet[:, 2].mean())
-        else:
-            a, b, c = np.linalg.solve(normal, design.T @ feet[:, 2])
-        low = min(0.0, float((feet[:, 2] - design @ np.array([a, b, c])).min()))
-        yaw = body[:, 3]
-        slope_x = a * np.cos(yaw) + b * np.sin(yaw)
-        slope_y = -a * np.sin(yaw) + b * np.cos(yaw)
-        body[:, 2] = a * body[:, 0] + b * body[:, 1] + c + self.geom.body_height + 0.5 * low
-        body[:, 4] = np.clip(np.arctan(slope_y), -MAX_TILT, MAX_TILT)
-        body[:, 5] = np.clip(-np.arctan(slope_x), -MAX_TILT, MAX_TILT)
+        xy = np.atleast_2d(xy)
+        if self.route is not None:
+            return self.route.guide(xy)
+        gap = np.array([goal.x, goal.y]) - xy
+        dist = np.linalg.norm(gap, axis=1)
+        return dist, gap / np.maximum(dist, 1e-9)[:, None]
 
     def _misalignment(
-        self, body: NDArray[np.float64], dist: NDArray[np.float64], goal: Goal
-    ) -> NDArray[np.float64]:
-        """How far ``[B]`` [rad] the poses face away from the goal (or its yaw once close).
+        self, body: NDArray[np.float64], goal: Goal
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Distance to go ``[B]`` [m] and how far ``[B]`` [rad] the poses face away from it.
 
-        Far from the goal the body should face the way it walks; the term fades out over the
-        last stride, where the goal's own yaw (if any) takes over.
+        Far from the goal the body should face the way it walks (to the goal or along the
+        route); the term fades out over the last stride, where the goal's own yaw (if any)
+        takes over.
         """
-        heading = np.arctan2(goal.y - body[:, 1], goal.x - body[:, 0])
+        dist, direction = self._to_go(body[:, :2], goal)
+        heading = np.arctan2(direction[:, 1], direction[:, 0])
         fade = np.clip(dist / self.stride, 0.0, 1.0)
         cost = np.abs(wrap_angle(body[:, 3] - heading)) * fade
         if goal.yaw is not None:
             cost = cost + np.abs(wrap_angle(body[:, 3] - goal.yaw)) * (1.0 - fade)
-        return cost
+        return dist, cost
 
     def _heuristic(self, dist: float | NDArray[np.float64], goal: Goal) -> Any:
         return self.opt.w_phase * np.maximum(0.0, dist - goal.tolerance) / self.dmax
@@ -191,7 +194,8 @@ class Expansion:
     # --- expansion -----------------------------------------------------------------------------
 
     def _lattice(self, node: SearchNode, goal: Goal, stride: float, detour: bool) -> Lattice:
-        return body_lattice(node.body, goal, None, self.opt, self.steps, stride, detour)
+        direction = None if self.route is None else self._to_go(node.body[:2], goal)[1][0]
+        return body_lattice(node.body, goal, direction, self.opt, self.steps, stride, detour)
 
     def expand(
         self,
@@ -259,18 +263,20 @@ class Expansion:
         step = (pts[None, ..., 0] - old[:, :, None, 0]) ** 2
         step += (pts[None, ..., 1] - old[:, :, None, 1]) ** 2
         ok &= step <= limits[None, :, None] ** 2
-        # The swing arc depends on the old and new footholds only: once per beam node.
-        lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
-        clear = self.swing.clears(lifts, np.broadcast_to(pts, (len(beam), *pts.shape)))
-        ok &= clear[parent]
         ok &= local[..., 1] * geom.side[S][None, :, None] >= 0.5 * opt.min_foot_distance
+        # The swing arc depends on the old and new footholds only: once per beam node, and
+        # only for the footholds some pose of that node still accepts.
+        need = np.zeros((len(beam), *ok.shape[1:]), bool)
+        np.logical_or.at(need, parent, ok)
+        lifts = np.stack([n.feet[S] for n in beam])  # [nodes, L, 3]
+        ok &= self.swing.clears_where(lifts, pts, need)[parent]
         nom = geom.nominal_feet[S]
         dev = (local[..., 0] - nom[None, :, None, 0]) ** 2
         dev += (local[..., 1] - nom[None, :, None, 1]) ** 2
         score = opt.w_foothold * pcost[None] + opt.w_nominal * dev / (self.stride / 2) ** 2
         score += opt.w_stretch * self.steps.step_cost(np.sqrt(step))
         score = np.where(ok, score, np.inf)
-        top, top_score = self._choices(score, local[..., 0], opt.candidates_per_leg)
+        top, top_score = best_and_furthest(score, local[..., 0], opt.candidates_per_leg)
         K = top.shape[2]
         no_foot = ~np.isfinite(top_score.min(axis=2)).all(axis=1) & stance_ok
         stats.last_layer[REASONS[1]] += int(no_foot.sum())
@@ -315,7 +321,7 @@ class Expansion:
             return []
         sm = opt.stability_margin
         kb = bi[keep]
-        dist = np.hypot(goal.x - body[kb, 0], goal.y - body[kb, 1])
+        dist, misaligned = self._misalignment(body[kb], goal)
         parents = [beam[k] for k in parent[kb]]
         g = (
             np.array([n.g for n in beam])[parent[kb]]
@@ -326,7 +332,7 @@ class Expansion:
             * np.abs(wrap_angle(body[kb, 3] - np.array([n.body[3] for n in beam])[parent[kb]]))
             + opt.w_lateral * lateral[kb]
             + opt.w_stretch * stretch[kb]
-            + opt.w_heading * self._misalignment(body[kb], dist, goal)
+            + opt.w_heading * misaligned
         )
         f = g + self._heuristic(dist, goal)
         stats.children_generated += len(keep)
@@ -345,23 +351,6 @@ class Expansion:
             )  # fmt: skip
             for o in order
         ]
-
-    @staticmethod
-    def _choices(
-        score: NDArray[np.float64], ahead: NDArray[np.float64], k: int
-    ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-        """Per pose and leg, the ``k - 1`` best-scoring candidates and the one furthest ahead.
-
-        The furthest-ahead choice keeps long steps (over a gap) in play when nearer cheap
-        footholds would fill every slot. Returns ``[B, L, K]`` indices and their scores.
-        """
-        n = score.shape[2]
-        best = min(max(k - 1, 1), n)
-        top = np.argpartition(score, best - 1, axis=2)[..., :best]
-        if k >= 2 and n > best:
-            far = np.argmax(np.where(np.isfinite(score), ahead, -np.inf), axis=2)[..., None]
-            top = np.concatenate([top, far], axis=2)
-        return top, np.take_along_axis(score, top, axis=2)
 
     def _all_stance_children(
         self, node: SearchNode, goal: Goal, stats: SearchStats, stride: float, detour: bool
@@ -385,11 +374,11 @@ class Expansion:
         stable = margin >= self.opt.stability_margin
         stats.last_layer[REASONS[3]] += int((ok & ~stable).sum())
         keep = np.flatnonzero(ok & stable)
-        dist = np.hypot(goal.x - body[keep, 0], goal.y - body[keep, 1])
+        dist, misaligned = self._misalignment(body[keep], goal)
         g = node.g + self.opt.w_phase + self.opt.w_lateral * lateral[keep]
         g = g + self.opt.w_stretch * stretch[keep]
         g = g + self.opt.w_turn * np.abs(wrap_angle(body[keep, 3] - node.body[3]))
-        g = g + self.opt.w_heading * self._misalignment(body[keep], dist, goal)
+        g = g + self.opt.w_heading * misaligned
         f = g + self._heuristic(dist, goal)
         order = np.argsort(f, kind="stable")[: self.opt.beam_width]
         stats.children_generated += len(keep)

@@ -69,6 +69,7 @@ def plan_footsteps(
     plan.meta.update(
         longest_steps=[round(float(v), 4) for v in search.steps.longest],
         stride_levels=[round(v, 4) for v in search.steps.levels],
+        route=None if search.route is None else search.route.waypoints.round(3).tolist(),
         candidates=len(cands),
         time_candidates=t1 - t0,
         time_search=t2 - t1,
@@ -120,7 +121,8 @@ def plan_from_search(
         "n_phases": len(phases),
         "stride": result.stride,
         "longest_step": float(steps.max()) if len(steps) else 0.0,
-        "steps_beyond_stride": int((steps > result.stride + 1e-6).sum()),
+        # Steps longer than the stride by more than a grid cell's rounding (1 cm).
+        "stretched_steps": int((steps > result.stride + 0.01).sum()),
         "nodes_expanded": stats.nodes_expanded,
         "children_generated": stats.children_generated,
         "backtracks": stats.backtracks,

@@ -1,15 +1,17 @@
 """``hexopt bench crossings``: footstep-search success on stone fields and trenches.
 
 Setup: for each family of :func:`hexopt.footsteps.crossings.random_crossing` (stones: 9–10 cm
-stones, 12–13 cm pitch, 15–20 cm drops, 20–25 % missing; trench: 4–12 cm wide, 25 cm deep)
+stones, 12–13 cm pitch, 15–20 cm drops, 20–25 % missing; trench: 4–12 cm wide, 25 cm deep;
+with ``--families ... detour``: a 50 cm trench with solid ground to one side)
 and each of ``--seeds`` seeds, the terrain and its exact-geometry cost map (safe = every point
 within 3 cm on a top face), so a failure is the search's, not the cost map's. The Snake
 Monster with a tripod gait plans from (0, 0) to the far side with :func:`plan_footsteps`,
 once with the default planner options (adaptive step length) and once with the **baseline**
-in the same job: the fixed nominal stride of before the adaptive search
-(``stretch_levels = 0``, ``max_stride = stride``), optionally a fixed ``--baseline-stride``.
+in the same job: the search as it was before adaptive steps and routes (``stretch_levels =
+0``, ``max_stride = stride``, ``route = false``) at the nominal stride or ``--baseline-stride``.
 Reported per family and configuration: success rate, median and max search time, mean
-phases, longest step taken; and the time ratio adaptive / baseline over the seeds both
+phases, longest step taken, mean number of steps stretched beyond the stride (+1 cm), how many
+plans followed a route; and the time ratio adaptive / baseline over the seeds both
 solved. The machine may be shared: compare ratios from one job.
 """
 
@@ -55,7 +57,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     fixed = args.baseline_stride if args.baseline_stride is not None else geom.default_stride()
     configs = {
         "adaptive": PlannerOptions(),
-        "baseline": PlannerOptions(stride=fixed, max_stride=fixed, stretch_levels=0),
+        "baseline": PlannerOptions(stride=fixed, max_stride=fixed, stretch_levels=0, route=False),
     }
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     families: dict[str, Any] = {}
@@ -74,6 +76,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                         result = {
                             "seed": seed, "ok": True, "phases": len(plan.phases),
                             "longest_step_m": plan.meta["longest_step"],
+                            "stretched_steps": plan.meta["stretched_steps"],
+                            "routed": plan.meta["route"] is not None,
                         }  # fmt: skip
                     except PlanningError as error:
                         result = {"seed": seed, "ok": False, "error": error.message[:160]}
@@ -102,6 +106,10 @@ def _summary(runs: dict[str, list[dict[str, Any]]]) -> dict[str, Any]:
             "max_time_s": max(times),
             "mean_phases": statistics.mean(r["phases"] for r in ok) if ok else None,
             "longest_step_m": max((r["longest_step_m"] for r in ok), default=None),
+            "mean_stretched_steps": statistics.mean(r["stretched_steps"] for r in ok)
+            if ok
+            else None,
+            "routed": sum(r["routed"] for r in ok),
             "failed_seeds": [r["seed"] for r in results if not r["ok"]],
         }
     both = [
