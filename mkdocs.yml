@@ -25,10 +25,12 @@ nav:
       - 3. Optimise and verify a trajectory: tutorials/03-optimise-and-verify.md
       - 4. Bring your own robot: tutorials/04-bring-your-own-robot.md
       - 5. Compare solvers: tutorials/05-compare-solvers.md
+      - "6. Does it walk? Replay in MuJoCo": tutorials/06-does-it-walk.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md
       - Command line: reference/cli.md
+      - Replay results: reference/replay-results.md
 validation:
   links:
     not_found: warn

@@ -1,8 +1,9 @@
-"""Shared test configuration: headless plots, reproducible hypothesis settings."""
+"""Shared test configuration: headless plots and rendering, reproducible hypothesis settings."""
 
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("MUJOCO_GL", "egl")  # before any test module imports mujoco
 
 from hypothesis import settings  # noqa: E402
 

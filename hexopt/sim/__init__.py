@@ -1,6 +1,19 @@
 """Physics in the loop: the MuJoCo model of a robot on a height field, replay of trajectories."""
 
+from hexopt.sim.controller import ReplayGains
+from hexopt.sim.metrics import FallCriteria, ReplayMetrics, WalkCriteria
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
+from hexopt.sim.replay import ReplayResult, replay_trajectory
 
-__all__ = ["SimModel", "SimOptions", "build_sim_model"]
+__all__ = [
+    "FallCriteria",
+    "ReplayGains",
+    "ReplayMetrics",
+    "ReplayResult",
+    "SimModel",
+    "SimOptions",
+    "WalkCriteria",
+    "build_sim_model",
+    "replay_trajectory",
+]

@@ -20,20 +20,28 @@ def foot_contact_forces(sim: SimModel, data: Any) -> tuple[NDArray[np.float64], 
     nf = len(sim.foot_geoms)
     forces = np.zeros((nf, 3))
     touching = np.zeros(nf, dtype=bool)
-    slot = {int(g): i for i, g in enumerate(sim.foot_geoms)}
-    local = np.zeros(6)
-    for k in range(data.ncon):
-        contact = data.contact[k]
-        g1, g2 = int(contact.geom[0]), int(contact.geom[1])
-        foot, sign = (slot[g2], 1.0) if g2 in slot else (slot.get(g1), -1.0)
-        if foot is None:
-            continue
-        mujoco.mj_contactForce(sim.model, data, k, local)
-        if local[0] <= 0.0:
-            continue
-        # contact.frame rows: normal (geom1 -> geom2), two tangents; the force acts on geom2.
-        forces[foot] += sign * (contact.frame.reshape(3, 3).T @ local[:3])
-        touching[foot] = True
+    n = data.ncon
+    if n == 0:
+        return forces, touching
+    contacts = data.contact
+    geoms = contacts.geom[:n]
+    address = contacts.efc_address[:n]
+    local = np.zeros((n, 3))
+    elliptic = sim.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    for k in np.flatnonzero(address >= 0):
+        if elliptic and contacts.dim[k] >= 3:  # efc rows are the contact-frame components
+            local[k] = data.efc_force[address[k] : address[k] + 3]
+        else:
+            wrench = np.zeros(6)
+            mujoco.mj_contactForce(sim.model, data, int(k), wrench)
+            local[k] = wrench[:3]
+    # contact.frame rows: normal (geom1 -> geom2), two tangents; the force acts on geom2.
+    world = np.einsum("nji,nj->ni", contacts.frame[:n].reshape(n, 3, 3), local)
+    for i, geom in enumerate(sim.foot_geoms):
+        on_foot = (geoms[:, 1] == geom) & (local[:, 0] > 0)
+        by_foot = (geoms[:, 0] == geom) & (local[:, 0] > 0)
+        forces[i] = world[on_foot].sum(axis=0) - world[by_foot].sum(axis=0)
+        touching[i] = bool(on_foot.any() or by_foot.any())
     return forces, touching
 
 

@@ -176,10 +176,13 @@ def replay_metrics(
     trajectory: Trajectory,
     robot: Any,
     arrays: dict[str, NDArray[Any]],
-    fall: FallCriteria,
+    fell: bool,
     criteria: WalkCriteria | None = None,
 ) -> ReplayMetrics:
-    """Compare the recorded replay ``arrays`` (``t, q, touch, feet, tau``) with the plan."""
+    """Compare the recorded replay ``arrays`` (``t, q, touch, feet, tau``) with the plan.
+
+    ``fell`` says whether the replay stopped on a fall (:func:`fallen`).
+    """
     criteria = criteria or WalkCriteria()
     t, q = arrays["t"], arrays["q"]
     plan = planned_at(trajectory, t)
@@ -191,7 +194,6 @@ def replay_metrics(
     slip, stances = stance_slip(plan["contact"], arrays["touch"], arrays["feet"])
     planned_time = float(trajectory.dense.t[-1] - trajectory.dense.t[0])
     simulated = float(t[-1] - t[0])
-    fell = simulated < planned_time - 1e-6
     tau_max = np.asarray(robot.tau_max, dtype=float)
     missed = 0
     touchdowns = 0

@@ -32,7 +32,8 @@ from hexopt.sim.metrics import FallCriteria, ReplayMetrics, fallen, replay_metri
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
 
-RECORD_INTERVAL = 0.002  # [s]
+RECORD_INTERVAL = 0.005  # [s]
+FALL_CHECK_EVERY = 2  # recorded samples between two fall checks (10 ms)
 
 
 @dataclass(frozen=True)
@@ -171,19 +172,21 @@ def replay_trajectory(
     sim.set_state(data, dense.q[0], dense.v[0])
     log: dict[str, list[Any]] = {k: [] for k in ("t", "q", "v", "f", "touch", "feet", "tau")}
 
+    qi, di = sim.qpos_index, sim.dof_index
+
     def record(t: float, k: int) -> bool:
-        q, v = sim.from_mujoco(data.qpos, data.qvel)
         forces, touching = foot_contact_forces(sim, data)
-        tau = tau_ff[k] + kp * (q_ref[k] - q[7:]) + kd * (v_ref[k] - v[6:])  # before clipping
-        for key, value in zip(
-            log, (t, q, v, forces, touching, data.site_xpos[sim.foot_sites], tau)
-        ):
+        q, v = data.qpos[qi], data.qvel[di]
+        tau = tau_ff[k] + kp * (q_ref[k] - q) + kd * (v_ref[k] - v)  # before clipping
+        values = (t, data.qpos, data.qvel, forces, touching, data.site_xpos[sim.foot_sites], tau)
+        for key, value in zip(log, values):
             log[key].append(np.array(value, copy=True))
-        return fallen(sim, data, robot, fall)
+        return len(log["t"]) % FALL_CHECK_EVERY == 0 and fallen(sim, data, robot, fall)
 
     start = time.perf_counter()
     record(float(dense.t[0]), 0)
     ctrl = data.ctrl
+    fell = False
     bar = progress_bar(
         total=steps, desc="      replay", unit="step", disable=not progress, leave=False
     )
@@ -194,10 +197,15 @@ def replay_trajectory(
             if (k + 1) % every == 0 or k == steps - 1:
                 bar.update(every)
                 if record(float(step_times[k] + dt), min(k + 1, steps - 1)):
+                    fell = True
                     break
     wall = time.perf_counter() - start
+    fell = fell or fallen(sim, data, robot, fall)
     arrays = {k: np.array(v) for k, v in log.items()}
-    metrics = replay_metrics(trajectory, robot, arrays, fall)
+    states = [sim.from_mujoco(qpos, qvel) for qpos, qvel in zip(arrays["q"], arrays["v"])]
+    arrays["q"] = np.array([q for q, _ in states])
+    arrays["v"] = np.array([v for _, v in states])
+    metrics = replay_metrics(trajectory, robot, arrays, fell)
     return ReplayResult(
         t=arrays["t"],
         q=arrays["q"],
