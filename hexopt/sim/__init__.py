@@ -5,6 +5,7 @@ from hexopt.sim.metrics import FallCriteria, ReplayMetrics, WalkCriteria
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
 from hexopt.sim.replay import ReplayResult, replay_trajectory
+from hexopt.sim.steps import StepCommand, StepSimulator, StepStability
 
 __all__ = [
     "FallCriteria",
@@ -13,6 +14,9 @@ __all__ = [
     "ReplayResult",
     "SimModel",
     "SimOptions",
+    "StepCommand",
+    "StepSimulator",
+    "StepStability",
     "WalkCriteria",
     "build_sim_model",
     "replay_trajectory",
