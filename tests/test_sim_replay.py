@@ -34,7 +34,7 @@ def standing(robot):
 
 @pytest.fixture(scope="module")
 def walk_file(tmp_path_factory, robot):
-    """A verified 2-step tripod walk on flat ground (the optimiser's own output file)."""
+    """A verified 2-step tripod walk on flat ground (the optimiser's own output file; slow)."""
     flat = make_terrain("flat", length=1.5, width=1.2)
     plan = tripod_walk_plan(robot, flat, n_steps=2, step_length=0.08)
     out = tmp_path_factory.mktemp("walk")
@@ -55,6 +55,7 @@ def test_standing_robot_stays_put_and_carries_its_weight(robot, standing):
     assert m.missed_footholds == 0 and m.torque_saturation_fraction == 0.0
 
 
+@pytest.mark.slow
 def test_planned_walk_walks_in_simulation(robot, walk_file):
     """The verified flat walk, replayed with torques + PD, meets every bound of WalkCriteria."""
     result = replay_trajectory(load_trajectory(walk_file), robot)
@@ -63,6 +64,7 @@ def test_planned_walk_walks_in_simulation(robot, walk_file):
     assert m.touchdowns > 0 and m.contact_lost_fraction < 0.05
 
 
+@pytest.mark.slow
 def test_zeroed_torques_feed_forward_only_falls(robot, walk_file):
     """The same walk with its torques zeroed, replayed feed-forward only, is reported fallen."""
     trajectory = load_trajectory(walk_file)
@@ -72,10 +74,11 @@ def test_zeroed_torques_feed_forward_only_falls(robot, walk_file):
     assert any("fell" in reason for reason in m.failures())
 
 
-def test_replay_command_writes_its_files(walk_file, tmp_path, capsys):
-    """`hexopt replay` exits 0 on a walking plan and writes npz, json, png and gif."""
+def test_replay_command_writes_its_files(standing, tmp_path, capsys):
+    """`hexopt replay` exits 0 on a plan that holds and writes npz, json, png and gif."""
+    path = write_trajectory(tmp_path / "trajectory.npz", standing)
     out = tmp_path / "replay"
-    assert main(["replay", str(walk_file), "--out", str(out), "--quiet"]) == 0
+    assert main(["replay", str(path), "--out", str(out), "--quiet"]) == 0
     assert {p.name for p in out.iterdir()} == REPLAY_FILES
     summary = json.loads((out / "replay.json").read_text())
     for key in ("fell", "body_position_error_max", "body_orientation_error_max",
