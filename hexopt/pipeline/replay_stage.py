@@ -86,8 +86,8 @@ def replay_note(outcome: ReplayOutcome) -> str:
     """The stage line: ``walks: body 0.5 cm / 0.2°, slip 2.5 mm`` or what failed."""
     m = outcome.metrics
     figures = (
-        f"body {m['body_position_error_max'] * 100:.1f} cm / "
-        f"{np.degrees(m['body_orientation_error_max']):.1f}°, "
+        f"body {m['body_position_error_max'] * 100:.2f} cm / "
+        f"{np.degrees(m['body_orientation_error_max']):.2f}°, "
         f"slip {m['stance_slip_max'] * 1000:.1f} mm"
     )
     return f"walks: {figures}" if outcome.walks else f"FAILS: {'; '.join(outcome.failures)}"
