@@ -178,7 +178,8 @@ def format_summary(result: PipelineResult) -> str:
     if result.replay is not None:
         from hexopt.pipeline.replay_stage import replay_note
 
-        lines.append(f"replay     {replay_note(result.replay)} (MuJoCo, ff+pd; replay.json)")
+        video = f"; replay.gif rendered by {result.replay.video}" if result.replay.video else ""
+        lines.append(f"replay     {replay_note(result.replay)} (MuJoCo, ff+pd{video})")
     lines.append(f"output     {result.out_dir}/ ({', '.join(result.files)})")
     from hexopt.pipeline.replay_stage import VERDICTS
 
