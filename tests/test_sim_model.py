@@ -132,3 +132,15 @@ def test_options_are_validated():
     """A solref time constant below two timesteps is refused at construction."""
     with pytest.raises(ValueError, match="solref"):
         SimOptions(timestep=0.004, solref=(0.004, 1.0))
+
+
+def test_offscreen_gl_backend_is_chosen_before_mujoco_is_imported():
+    """Importing any hexopt.sim module first makes MuJoCo use EGL (no display needed)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    code = "import hexopt.sim.controller, os; print(os.environ['MUJOCO_GL'])"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == "egl", out.stderr

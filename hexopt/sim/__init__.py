@@ -1,4 +1,14 @@
-"""Physics in the loop: the MuJoCo model of a robot on a height field, replay of trajectories."""
+"""Physics in the loop: the MuJoCo model of a robot on a height field, replay of trajectories.
+
+MuJoCo picks its OpenGL backend when it is first imported: ``MUJOCO_GL`` defaults to ``egl``
+here (offscreen, no display), before any module of this package imports ``mujoco``.
+"""
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+# ruff: noqa: E402
 
 from hexopt.sim.controller import ReplayGains
 from hexopt.sim.metrics import FallCriteria, ReplayMetrics, WalkCriteria

@@ -22,11 +22,11 @@ placeholders).
 
 from __future__ import annotations
 
-import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco  # (hexopt.sim's __init__ chose the offscreen GL backend first)
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
@@ -35,10 +35,6 @@ from hexopt.errors import RobotModelError
 from hexopt.sim.heightfield import height_field
 from hexopt.sim.options import SimOptions
 from hexopt.terrain.heightmap import HeightMap
-
-os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering without a display
-
-import mujoco  # noqa: E402
 
 INERTIA_FLOOR = 1e-9  # [kg m^2]
 TERRAIN_GEOM = "terrain"
