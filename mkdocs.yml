@@ -25,12 +25,14 @@ nav:
       - 3. Optimise and verify a trajectory: tutorials/03-optimise-and-verify.md
       - 4. Bring your own robot: tutorials/04-bring-your-own-robot.md
       - 5. Compare solvers: tutorials/05-compare-solvers.md
-      - 6. Compare solvers on your problems: tutorials/06-compare-solvers-at-scale.md
+      - "6. Does it walk? Replay in MuJoCo": tutorials/06-does-it-walk.md
+      - 7. Compare solvers on your problems: tutorials/07-compare-solvers-at-scale.md
   - Solver comparison: solver-comparison.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md
       - Command line: reference/cli.md
+      - Replay results: reference/replay-results.md
 validation:
   links:
     not_found: warn

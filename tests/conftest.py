@@ -1,8 +1,10 @@
-"""Shared test configuration: headless plots, reproducible hypothesis settings, a real walk."""
+"""Shared test configuration: headless plots and rendering, reproducible hypothesis settings, a
+real walk."""
 
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("MUJOCO_GL", "egl")  # before any test module imports mujoco
 
 import pytest  # noqa: E402
 from hypothesis import settings  # noqa: E402
