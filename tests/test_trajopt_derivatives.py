@@ -46,13 +46,16 @@ def _dense(value):
 
 
 def test_values_do_not_depend_on_how_the_terrain_enters(nlp, reference):
-    """f and g (solver's and AD reference graphs) equal those with the terrain's B-spline inline."""
+    """f and g (the NLP's graph, and as the derivative kernels return them) equal those with the
+    terrain's B-spline inline: the terrain as data changes nothing."""
     w, _, _ = _point(nlp, 0)
     ref = ca.Function("ref", [reference.nlp["x"]], [reference.nlp["f"], reference.nlp["g"]])(w)
-    for graph in (nlp.nlp, nlp.evaluated):
-        got = ca.Function("got", [graph["x"]], [graph["f"], graph["g"]])(w)
-        np.testing.assert_allclose(_dense(got[0]), _dense(ref[0]), rtol=1e-12)
-        np.testing.assert_allclose(_dense(got[1]), _dense(ref[1]), atol=1e-12)
+    got = ca.Function("got", [nlp.nlp["x"]], [nlp.nlp["f"], nlp.nlp["g"]])(w)
+    f_kernels = nlp.derivatives["grad_f"](w, [])[0]
+    g_kernels = nlp.derivatives["jac_g"](w, [])[0]
+    for f, g in ((got[0], got[1]), (f_kernels, g_kernels)):
+        np.testing.assert_allclose(_dense(f), _dense(ref[0]), rtol=1e-12)
+        np.testing.assert_allclose(_dense(g), _dense(ref[1]), atol=1e-12)
 
 
 def test_structured_jacobian_equals_automatic_differentiation(nlp, reference):

@@ -4,9 +4,12 @@ One knot and one interval are differentiated symbolically (SX); the transcriptio
 results over the knots (:mod:`hexopt.trajopt.derivatives`). How they are evaluated is the
 ``kernels`` option:
 
-* ``"compiled"`` (default): C code generated from each kernel, compiled by gcc once per robot and
-  options and cached on disk (:mod:`hexopt.trajopt.kernel_cache`); the terrain is data
-  (:class:`~hexopt.trajopt.ground.LocalQuadraticGround`), so one library serves every map;
+* ``"compiled"`` (default): C code generated from each derivative kernel (the gradient, Jacobian
+  and Hessian that IPOPT asks for, where nearly all evaluation time goes), compiled by gcc once
+  per robot and options and cached on disk (:mod:`hexopt.trajopt.kernel_cache`); the terrain is
+  data (:class:`~hexopt.trajopt.ground.LocalQuadraticGround`), so one library serves every map.
+  The values ``f`` and ``g`` stay in the SX graph, which CasADi must be able to differentiate
+  (IPOPT's interface builds a Lagrangian gradient from it; fatrop and sqpmethod use its AD);
 * ``"sx"``: CasADi's SX virtual machine with the terrain's B-spline inline (the path before the
   compiled kernels; kept as the benchmark baseline and for machines without a C compiler).
 
@@ -127,6 +130,8 @@ KERNEL_FIELDS = (
     "knot_eval", "knot_grad", "knot_jac", "knot_hess", "interval_eval", "interval_grad",
     "interval_jac", "interval_hess", "knot_points", "interval_points",
 )  # fmt: skip
+#: The kernels the structured derivatives call (the ``*_eval`` ones serve the SX graph only).
+COMPILED_FIELDS = tuple(name for name in KERNEL_FIELDS if not name.endswith("_eval"))
 
 
 def compile_kernels(symbolic: StageKernels) -> StageKernels:
@@ -135,7 +140,7 @@ def compile_kernels(symbolic: StageKernels) -> StageKernels:
     Raises:
         KernelBuildError: no compiler, or a failed build.
     """
-    names = [name for name in KERNEL_FIELDS if getattr(symbolic, name) is not None]
+    names = [name for name in COMPILED_FIELDS if getattr(symbolic, name) is not None]
     compiled, times = compiled_functions([getattr(symbolic, name) for name in names])
     values: dict[str, Any] = {name: getattr(symbolic, name) for name in KERNEL_FIELDS}
     values.update(zip(names, compiled))

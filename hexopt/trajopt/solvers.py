@@ -6,7 +6,9 @@ stage structure detected from the stage-wise variable and constraint order) and
 plugin is missing raises :class:`~hexopt.errors.SolverNotFoundError` naming the available ones.
 
 Known behaviour on the walking NLP (measured, see ``tests/benchmarks/bench_trajopt.py``): IPOPT
-gets the structured derivatives of :mod:`hexopt.trajopt.derivatives` and converges; fatrop
+gets the structured derivatives of :mod:`hexopt.trajopt.derivatives` (compiled kernels by
+default, the ``hessian`` option choosing exact, Gauss–Newton or limited-memory second
+derivatives; its values f and g come from the SX graph) and converges; fatrop
 gets CasADi's own derivatives (it accepts no custom ``hess_lag``), a manual stage structure
 (``nx = 2 nv``, ``nu = nv + 3 nf`` per knot) and no force-rate cost (it couples two stages);
 sqpmethod runs on the same problem but qpOASES is slow at this size (dense active-set) and the

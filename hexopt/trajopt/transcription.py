@@ -65,8 +65,6 @@ class WalkingNLP:
         derivatives: ``grad_f``, ``jac_g`` and (unless limited-memory) ``hess_lag`` assembled
             per knot from the kernels of the ``kernels`` option (or None: CasADi's automatic
             derivatives of the whole NLP).
-        evaluated: ``{"x", "f", "g"}`` from the same kernels as ``derivatives`` (compiled
-            ones cannot be expanded or differentiated by CasADi); None with ``derivatives``.
         compile_times: Compiler wall time per kernel built for this NLP [s].
         path_rows: Number of path (non-gap) rows of each knot, for fatrop's stage structure.
         nv: Tangent-space dimension (the state of a knot is ``[δ, v]``, ``2 nv``).
@@ -86,7 +84,6 @@ class WalkingNLP:
     cost_names: tuple[str, ...]
     stage_size: int
     derivatives: dict[str, ca.Function] | None = None
-    evaluated: dict[str, Any] | None = None
     compile_times: dict[str, float] = field(default_factory=dict)
     path_rows: tuple[int, ...] = ()
     nv: int = 0
@@ -164,13 +161,11 @@ def build_nlp(
     reference = assembly(symbolic)
     g, objective, cost_vector = reference.values(W)
     lbw, ubw, w0, var_rows = blocks_.variable_bounds(robot, schedule, guess, weight, options)
-    derivatives, evaluated, compile_times = None, None, {}
+    derivatives, compile_times = None, {}
     if options.structured_derivatives:
         compiled = options.kernels == "compiled"
         fast = assembly(compile_kernels(symbolic) if compiled else symbolic)
         derivatives = fast.derivative_functions()
-        g_fast, f_fast, _ = fast.values(W)
-        evaluated = {"x": w, "f": f_fast, "g": g_fast}
         compile_times = fast.kernels.compile_times
     outputs = _outputs_function(robot, twin, w, W, guess, weight, cost_vector, options)
     return WalkingNLP(
@@ -187,7 +182,6 @@ def build_nlp(
         cost_names=COST_NAMES,
         stage_size=nw,
         derivatives=derivatives,
-        evaluated=evaluated,
         compile_times=compile_times,
         path_rows=tuple(stage_rows),
         nv=nv,

@@ -5,7 +5,9 @@ NLP with the problem's own ``[trajopt]`` settings and with those settings change
 ``--baseline`` (default: ``linear_solver_ordering=auto``, MUMPS choosing its own ordering, as
 hexopt did before ``amd`` became the default). Each solve runs in its own forked process, one
 after the other, so both see the same machine. Reported per problem and setting: IPOPT status,
-iterations, solve wall time; and the ratios (setting / baseline) with their geometric means.
+iterations, solve wall and process CPU time, the part in the NLP functions; and the ratios
+(setting / baseline) with their geometric means. ``--baseline "kernels='sx'"`` measures the
+compiled kernels against the SX virtual machine.
 Run with ``hexopt bench problems``.
 """
 
@@ -41,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     """Plan problem ``name`` and solve its NLP with ``changes`` to its [trajopt] settings."""
     import tempfile
+    import time
     from pathlib import Path
 
     from hexopt.io.problem import load_problem
@@ -60,13 +63,20 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     options = problem.trajopt.with_(diagnose=False, **changes)
     prepared = prepare_problem(plan, terrain, robot, options)
     solver, setup = make_solver(prepared.nlp, options)
+    cpu = time.process_time()
     out = run_solver(solver, prepared.nlp, options, setup)
+    cpu = time.process_time() - cpu
     result = finish(prepared, out, robot, terrain, options)
     return {
         "status": out.status,
         "converged": result.converged,
         "iterations": out.iterations,
         "solve_s": round(out.solve_time, 2),
+        "solve_cpu_s": round(cpu, 2),
+        "function_s": round(sum(v for k, v in out.stats.items() if k.startswith("t_wall_nlp_")), 2),
+        "function_cpu_s": round(
+            sum(v for k, v in out.stats.items() if k.startswith("t_proc_nlp_")), 2
+        ),
         "setup_s": round(setup, 2),
         "objective": out.objective,
         "knots": len(prepared.nlp.path_rows),
@@ -114,7 +124,7 @@ def run(args: argparse.Namespace) -> dict:
         hint = "e.g. --baseline linear_solver_ordering=auto,max_iter=100"
         message = "each item must be KEY=VALUE"
         raise ConfigError("--baseline", args.baseline, message, hint=hint) from error
-    rows, time_ratios, iteration_ratios = [], [], []
+    rows, time_ratios, iteration_ratios, cpu_ratios = [], [], [], []
     for name in names:
         row: dict[str, Any] = {"problem": name}
         row["problem_settings"] = _in_subprocess(name, {}, args.timeout)
@@ -123,7 +133,12 @@ def run(args: argparse.Namespace) -> dict:
         if "solve_s" in ours and "solve_s" in base:
             row["time_ratio"] = round(ours["solve_s"] / base["solve_s"], 3)
             row["iteration_ratio"] = round(ours["iterations"] / base["iterations"], 3)
+            row["cpu_ratio"] = round(ours["solve_cpu_s"] / base["solve_cpu_s"], 3)
+            row["function_cpu_ratio"] = round(
+                ours["function_cpu_s"] / max(base["function_cpu_s"], 1e-9), 3
+            )
             time_ratios.append(row["time_ratio"])
+            cpu_ratios.append(row["cpu_ratio"])
             iteration_ratios.append(row["iteration_ratio"])
         rows.append(row)
         print(json.dumps(row, default=str), file=sys.stderr, flush=True)  # progress
@@ -132,5 +147,6 @@ def run(args: argparse.Namespace) -> dict:
         "results": rows,
         "geometric_mean_time_ratio": _geometric_mean(time_ratios),
         "geometric_mean_iteration_ratio": _geometric_mean(iteration_ratios),
+        "geometric_mean_cpu_ratio": _geometric_mean(cpu_ratios),
         "note": "ratio = problem settings / baseline, solved one after the other in this job",
     }
