@@ -57,9 +57,10 @@ def test_ordering_reaches_ipopt_as_mumps_pivot_order(name, code):
     """linear_solver_ordering is passed to IPOPT as MUMPS's pivot-order code."""
     from types import SimpleNamespace
 
-    from hexopt.trajopt.solvers import _plugin_options
+    from hexopt.trajopt.backends import backend_for
 
-    nlp = SimpleNamespace(derivatives=None)
-    plugin, settings = _plugin_options(nlp, TrajoptOptions(linear_solver_ordering=name))
-    assert plugin == "ipopt"
+    options = TrajoptOptions(linear_solver_ordering=name)
+    backend = backend_for(options)
+    settings = backend.settings(SimpleNamespace(derivatives=None), options)
+    assert backend.plugin == "ipopt"
     assert settings["ipopt"]["mumps_pivot_order"] == code

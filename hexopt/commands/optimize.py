@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from hexopt.errors import NotConvergedError, VerificationError
+from hexopt.trajopt.options import QP_SOLVERS, SOLVERS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -27,8 +28,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--terrain", type=Path, metavar="FILE", help="terrain file (default: the plan's terrain)"
     )
-    parser.add_argument("--solver", choices=("ipopt", "fatrop", "sqpmethod"), help="NLP solver")
-    parser.add_argument("--qp-solver", choices=("qpoases", "osqp"), help="QP solver of sqpmethod")
+    parser.add_argument("--solver", choices=SOLVERS, help="NLP solver")
+    parser.add_argument("--qp-solver", choices=QP_SOLVERS, help="QP solver of sqpmethod")
     parser.add_argument("--knots-per-phase", type=int, metavar="N", help="knot intervals a phase")
     parser.add_argument("--max-iter", type=int, metavar="N", help="solver iteration limit")
     parser.add_argument(

@@ -16,6 +16,7 @@ import numpy as np
 from hexopt.footsteps.plan import FootstepPlan
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.terrain.heightmap import HeightMap
+from hexopt.trajopt.backends import backend_for
 from hexopt.trajopt.constraints import Violation, summarise, violations
 from hexopt.trajopt.diagnosis import Diagnosis, diagnose
 from hexopt.trajopt.guess import initial_guess
@@ -170,7 +171,8 @@ def prepare_problem(
 
         twin = SymbolicTwin(robot)
     mu = plan.mu if options.mu is None else options.mu
-    nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu)
+    stagewise = backend_for(options).capabilities.stagewise_hessian
+    nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start
     return PreparedProblem(schedule, guess, nlp, mu, plan.robot, times)
 

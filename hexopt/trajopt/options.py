@@ -14,7 +14,7 @@ from typing import Any
 from hexopt.errors import ConfigError, ProblemFileError
 
 SOLVERS = ("ipopt", "fatrop", "sqpmethod")
-QP_SOLVERS = ("qpoases", "osqp")
+QP_SOLVERS = ("qpoases", "osqp", "hpipm")
 DYNAMICS = ("full",)
 FRICTION_MODELS = ("pyramid", "cone")
 LINEAR_SOLVERS = ("mumps",)
@@ -68,7 +68,7 @@ class TrajoptOptions:
     Attributes:
         solver: NLP back-end: ``"ipopt"`` (default, exact Hessian), ``"fatrop"`` or
             ``"sqpmethod"``.
-        qp_solver: QP solver of ``sqpmethod``: ``"qpoases"`` or ``"osqp"``.
+        qp_solver: QP solver of ``sqpmethod``: ``"qpoases"``, ``"osqp"`` or ``"hpipm"``.
         linear_solver: IPOPT's sparse linear solver (``"mumps"`` ships in the CasADi wheel).
         linear_solver_ordering: MUMPS fill-reducing ordering of the KKT matrix: ``"amd"``
             (default), ``"qamd"``, ``"amf"``, ``"pord"``, ``"scotch"``, ``"metis"`` (the last two

@@ -1,9 +1,9 @@
-"""NLP solver back-ends behind one small adapter returning one result type.
+"""Make and run an NLP solver: one entry for every back-end, returning one result type.
 
-``ipopt`` (default; exact Hessian, MUMPS), ``fatrop`` (structure-exploiting interior point;
-stage structure detected from the stage-wise variable and constraint order) and
-``sqpmethod`` (CasADi's SQP with ``qpoases`` or ``osqp`` as QP solver). A back-end whose
-plugin is missing raises :class:`~hexopt.errors.SolverNotFoundError` naming the available ones.
+The back-ends live one per module in :mod:`hexopt.trajopt.backends` (``ipopt``, the default;
+``fatrop``; ``sqpmethod`` with a QP solver) and declare their capabilities; nothing here or in
+the transcription tests a solver's name. A back-end whose plugin is missing raises
+:class:`~hexopt.errors.SolverNotFoundError` naming the available ones.
 
 Known behaviour on the walking NLP (measured, see ``tests/benchmarks/bench_trajopt.py``): IPOPT
 gets the structured derivatives of :mod:`hexopt.trajopt.derivatives` (compiled kernels by
@@ -28,7 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import SolverNotFoundError
-from hexopt.trajopt.options import MUMPS_ORDERINGS, SOLVERS, TrajoptOptions
+from hexopt.trajopt.backends import BACKENDS, backend_for
+from hexopt.trajopt.options import QP_SOLVERS, SOLVERS, TrajoptOptions
 from hexopt.trajopt.progress import iteration_callback
 from hexopt.trajopt.transcription import WalkingNLP
 
@@ -65,75 +66,10 @@ class SolverOutput:
 
 def available_solvers() -> list[str]:
     """List the NLP back-ends (and SQP QP solvers) whose CasADi plugins load here."""
-    found = [name for name in SOLVERS if ca.has_nlpsol(name)]
+    found = [name for name in SOLVERS if ca.has_nlpsol(BACKENDS[name].plugin)]
     if "sqpmethod" in found:
-        found += [f"sqpmethod/{qp}" for qp in ("qpoases", "osqp") if ca.has_conic(qp)]
+        found += [f"sqpmethod/{qp}" for qp in QP_SOLVERS if ca.has_conic(qp)]
     return found
-
-
-def _plugin_options(nlp: WalkingNLP, options: TrajoptOptions) -> tuple[str, dict[str, Any]]:
-    common: dict[str, Any] = {"expand": options.expand, "print_time": False}
-    if options.solver == "ipopt":
-        custom = nlp.derivatives or {}
-        quasi_newton = options.hessian == "limited_memory"
-        return "ipopt", common | custom | {
-            "ipopt": {
-                "hessian_approximation": "limited-memory" if quasi_newton else "exact",
-                "print_level": options.print_level,
-                "max_iter": options.max_iter,
-                "tol": options.tolerance,
-                "constr_viol_tol": options.constraint_tolerance,
-                "linear_solver": options.linear_solver,
-                "mumps_pivot_order": MUMPS_ORDERINGS[options.linear_solver_ordering],
-                "mu_strategy": "adaptive",
-                "sb": "yes",
-            }
-        }
-    if options.solver == "fatrop":
-        n = len(nlp.path_rows)
-        nv = nlp.nv
-        return "fatrop", common | {
-            "structure_detection": "manual",
-            "N": n - 1,
-            "nx": [2 * nv] * n,
-            "nu": [nlp.stage_size - 2 * nv] * n,
-            "ng": list(nlp.path_rows),
-            "equality": nlp.equality,
-            "debug": False,
-            "fatrop": {
-                "print_level": options.print_level,
-                "max_iter": options.max_iter,
-                "tol": options.tolerance,
-                "mu_init": 1e-1,
-            },
-        }
-    qp_options: dict[str, Any] = {"error_on_fail": False}
-    if options.qp_solver == "qpoases":
-        qp_options |= {"printLevel": "none", "sparse": True}
-    else:
-        qp_options |= {
-            "osqp": {
-                "verbose": False,
-                "eps_abs": 1e-7,
-                "eps_rel": 1e-7,
-                "max_iter": 50000,
-                "polishing": True,
-                "adaptive_rho": True,
-            },
-            "warm_start_primal": True,
-        }
-    return "sqpmethod", common | {
-        "qpsol": options.qp_solver,
-        "qpsol_options": qp_options,
-        "max_iter": options.max_iter,
-        "tol_pr": options.constraint_tolerance,
-        "tol_du": options.tolerance,
-        "convexify_strategy": "regularize",
-        "print_header": options.print_level > 0,
-        "print_iteration": options.print_level > 0,
-        "print_status": options.print_level > 0,
-        "error_on_fail": False,
-    }
 
 
 def make_solver(
@@ -143,27 +79,25 @@ def make_solver(
 ) -> tuple[ca.Function, float]:
     """Create the CasADi solver for ``nlp``; returns it and the setup time [s].
 
-    ``on_iteration(k)``, if given, is called after every iteration of IPOPT or sqpmethod (fatrop
-    has no such hook).
+    ``on_iteration(k)``, if given, is called after every iteration by back-ends that declare
+    an iteration callback (IPOPT, sqpmethod; not fatrop).
 
     Raises:
         SolverNotFoundError: the back-end (or the QP solver of sqpmethod) is not available.
 
     """
-    plugin, plugin_options = _plugin_options(nlp, options)
-    if not ca.has_nlpsol(plugin) or (plugin == "sqpmethod" and not ca.has_conic(options.qp_solver)):
-        raise SolverNotFoundError(
-            plugin if plugin != "sqpmethod" else f"sqpmethod/{options.qp_solver}",
-            available_solvers(),
-        )
+    backend = backend_for(options)
+    if not backend.available(options):
+        raise SolverNotFoundError(backend.display_name(options), available_solvers())
+    settings = {"expand": options.expand, "print_time": False} | backend.settings(nlp, options)
     callback = None
-    if on_iteration is not None and plugin != "fatrop":
+    if on_iteration is not None and backend.capabilities.iteration_callback:
         callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration)
-        plugin_options = plugin_options | {"iteration_callback": callback}
-    problem = nlp.nlp
+        settings |= {"iteration_callback": callback}
     start = time.perf_counter()
-    solver = ca.nlpsol("walking_nlp", plugin, problem, plugin_options)
+    solver = ca.nlpsol("walking_nlp", backend.plugin, nlp.nlp, settings)
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
+    setattr(solver, "hexopt_name", backend.display_name(options))
     return solver, time.perf_counter() - start
 
 
@@ -189,6 +123,6 @@ def run_solver(
     if status.lstrip("-").isdigit():  # fatrop reports a bare return code
         status = f"{'Success' if success else 'Failure'} (return code {status})"
     iterations = int(stats.get("iter_count", -1))
-    name = options.solver if options.solver != "sqpmethod" else f"sqpmethod/{options.qp_solver}"
+    name = backend_for(options).display_name(options)
     keep = {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str))}
     return SolverOutput(name, status, success, iterations, w, objective, setup_time, elapsed, keep)

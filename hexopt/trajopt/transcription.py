@@ -102,6 +102,8 @@ def build_nlp(
     guess: InitialGuess,
     options: TrajoptOptions,
     mu: float,
+    *,
+    stagewise_hessian: bool = False,
 ) -> WalkingNLP:
     """Transcribe the walking problem (schedule legs in the robot's order).
 
@@ -113,6 +115,8 @@ def build_nlp(
         guess: Initial guess; its configurations are the chart references.
         options: Transcription options.
         mu: Friction coefficient.
+        stagewise_hessian: Leave out the cost terms that couple neighbouring knots (the force
+            rate), for back-ends that need a stage-wise Lagrangian Hessian.
 
     """
     nv, nj = robot.nv, robot.nj
@@ -151,8 +155,8 @@ def build_nlp(
             lbg.append(lo)
             ubg.append(up)
             rows.append(info)
-    # fatrop needs a stage-wise Hessian; the force-rate term couples u_k and u_k+1: dropped there
-    rate_weight = 0.0 if options.solver == "fatrop" else 1.0 / float(schedule.t[-1] - schedule.t[0])
+    # the force-rate term couples u_k and u_k+1
+    rate_weight = 0.0 if stagewise_hessian else 1.0 / float(schedule.t[-1] - schedule.t[0])
 
     def assembly(kernels: Any) -> Assembly:
         return Assembly(kernels, height, P, PI, index, 1.0 / n, rate_weight)

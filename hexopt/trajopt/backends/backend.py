@@ -1,0 +1,52 @@
+"""The interface every solver back-end implements (the qpsolvers shape: one adapter a solver)."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any
+
+from hexopt.trajopt.options import TrajoptOptions
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a back-end can use or needs.
+
+    Attributes:
+        custom_derivatives: Takes the structured ``grad_f``/``jac_g``/``hess_lag`` of
+            :mod:`hexopt.trajopt.derivatives` (else CasADi differentiates the NLP graph).
+        iteration_callback: Calls CasADi's ``iteration_callback`` after every iteration (so
+            ``on_iteration`` progress and stopping work).
+        stagewise_hessian: Needs a Lagrangian Hessian without coupling between knots, so the
+            transcription leaves out cost terms that couple neighbouring knots (force rate).
+
+    """
+
+    custom_derivatives: bool
+    iteration_callback: bool
+    stagewise_hessian: bool
+
+
+class Backend(ABC):
+    """One NLP solver reached through CasADi ``nlpsol``."""
+
+    #: Name in ``TrajoptOptions.solver``.
+    name: str
+    #: The CasADi plugin.
+    plugin: str
+    capabilities: Capabilities
+
+    def display_name(self, options: TrajoptOptions) -> str:
+        """Name in results (e.g. ``sqpmethod/hpipm``)."""
+        return self.name
+
+    def available(self, options: TrajoptOptions) -> bool:
+        """Whether the CasADi plugins this back-end needs load here."""
+        import casadi as ca
+
+        return bool(ca.has_nlpsol(self.plugin))
+
+    @abstractmethod
+    def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
+        """The plugin options for ``nlp`` (a :class:`~hexopt.trajopt.transcription.WalkingNLP`)."""

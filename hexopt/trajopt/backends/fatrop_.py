@@ -1,0 +1,43 @@
+"""fatrop (structure-exploiting interior point for optimal control) with a manual stage layout.
+
+The stage of knot ``k`` has state ``[δ_k, v_k]`` (``2 nv``) and control ``[a_k, f_k]``; its
+rows are ordered ``[gap_k, path_k]`` by the transcription. fatrop differentiates the NLP graph
+itself (CasADi AD) and needs a stage-wise Hessian.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from hexopt.trajopt.backends.backend import Backend, Capabilities
+from hexopt.trajopt.options import TrajoptOptions
+
+
+class FatropBackend(Backend):
+    """fatrop on the stage structure ``nx = 2 nv``, ``nu = nv + 3 nf`` per knot."""
+
+    name = "fatrop"
+    plugin = "fatrop"
+    capabilities = Capabilities(
+        custom_derivatives=False, iteration_callback=False, stagewise_hessian=True
+    )
+
+    def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
+        """The manual structure and fatrop's own tolerances."""
+        n = len(nlp.path_rows)
+        nv = nlp.nv
+        return {
+            "structure_detection": "manual",
+            "N": n - 1,
+            "nx": [2 * nv] * n,
+            "nu": [nlp.stage_size - 2 * nv] * n,
+            "ng": list(nlp.path_rows),
+            "equality": nlp.equality,
+            "debug": False,
+            "fatrop": {
+                "print_level": options.print_level,
+                "max_iter": options.max_iter,
+                "tol": options.tolerance,
+                "mu_init": 1e-1,
+            },
+        }

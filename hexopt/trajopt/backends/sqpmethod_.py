@@ -1,0 +1,62 @@
+"""CasADi's ``sqpmethod`` (SQP, exact Hessian, regularised) with a QP solver of choice.
+
+``qpoases`` (dense active set: slow at this size), ``osqp`` (first order: its inexact QP
+solutions keep SQP from converging) or ``hpipm`` (structure-exploiting interior point, the
+OCS2 route; here without its stage structure, so HPIPM sees one dense stage). sqpmethod
+differentiates the NLP graph itself: its Hessian is the full symmetric one, where the structured
+``hess_lag`` is an upper triangle.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from hexopt.trajopt.backends.backend import Backend, Capabilities
+from hexopt.trajopt.options import TrajoptOptions
+
+
+class SqpmethodBackend(Backend):
+    """sqpmethod with ``options.qp_solver``."""
+
+    name = "sqpmethod"
+    plugin = "sqpmethod"
+    capabilities = Capabilities(
+        custom_derivatives=False, iteration_callback=True, stagewise_hessian=False
+    )
+
+    def display_name(self, options: TrajoptOptions) -> str:
+        """``sqpmethod/<qp solver>``."""
+        return f"sqpmethod/{options.qp_solver}"
+
+    def available(self, options: TrajoptOptions) -> bool:
+        """Sqpmethod and the QP solver both load."""
+        import casadi as ca
+
+        return bool(ca.has_nlpsol(self.plugin) and ca.has_conic(options.qp_solver))
+
+    def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
+        """SQP tolerances and the QP solver's settings."""
+        qp: dict[str, Any] = {"error_on_fail": False}
+        if options.qp_solver == "qpoases":
+            qp |= {"printLevel": "none", "sparse": True}
+        elif options.qp_solver == "osqp":
+            qp |= {
+                "osqp": {"verbose": False, "eps_abs": 1e-7, "eps_rel": 1e-7, "max_iter": 50000,
+                         "polishing": True, "adaptive_rho": True},
+                "warm_start_primal": True,
+            }  # fmt: skip
+        else:
+            qp |= {"hpipm": {"iter_max": 200, "tol_stat": 1e-8, "tol_eq": 1e-8,
+                             "tol_ineq": 1e-8, "tol_comp": 1e-8}}  # fmt: skip
+        return {
+            "qpsol": options.qp_solver,
+            "qpsol_options": qp,
+            "max_iter": options.max_iter,
+            "tol_pr": options.constraint_tolerance,
+            "tol_du": options.tolerance,
+            "convexify_strategy": "regularize",
+            "print_header": options.print_level > 0,
+            "print_iteration": options.print_level > 0,
+            "print_status": options.print_level > 0,
+            "error_on_fail": False,
+        }
