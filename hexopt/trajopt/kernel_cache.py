@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import hashlib
 import os
 import shutil
@@ -61,15 +62,20 @@ def compiler() -> str:
     return os.environ.get("CC", "gcc")
 
 
-def _compiler_id() -> str:
+@functools.lru_cache(maxsize=4)
+def _compiler_version(command: str) -> str:
     try:
-        out = subprocess.run([compiler(), "--version"], capture_output=True, text=True, timeout=30)
+        out = subprocess.run([command, "--version"], capture_output=True, text=True, timeout=30)
     except (OSError, subprocess.TimeoutExpired) as error:
         raise KernelBuildError(
-            f"no C compiler: {compiler()!r} cannot be run ({error})",
+            f"no C compiler: {command!r} cannot be run ({error})",
             hint='install gcc (or set $CC), or use [trajopt] kernels = "sx"',
         ) from error
-    return out.stdout.splitlines()[0] if out.stdout else compiler()
+    return out.stdout.splitlines()[0] if out.stdout else command
+
+
+def _compiler_id() -> str:
+    return _compiler_version(compiler())
 
 
 @dataclass(frozen=True)

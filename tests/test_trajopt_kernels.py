@@ -1,0 +1,37 @@
+import pytest
+
+from hexopt.robot import SymbolicTwin, load_robot
+from hexopt.terrain.registry import make_terrain
+from hexopt.trajopt.kernel_cache import entry_for
+from hexopt.trajopt.kernels import COMPILED_FIELDS, symbolic_kernels
+from hexopt.trajopt.options import CostWeights, TrajoptOptions
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("snake_monster")
+
+
+def _keys(robot, terrain, options):
+    kernels = symbolic_kernels(robot, SymbolicTwin(robot), terrain, options)
+    return {name: entry_for(getattr(kernels, name)).key for name in COMPILED_FIELDS
+            if getattr(kernels, name) is not None}  # fmt: skip
+
+
+def test_one_compiled_kernel_set_serves_every_terrain(robot):
+    """The compiled kernels' cache keys do not depend on the map (terrain enters as data)."""
+    flat = make_terrain("flat", length=1.5, width=1.0)
+    rough = make_terrain("fractal", length=2.0, width=1.2, seed=3)
+    assert _keys(robot, flat, TrajoptOptions()) == _keys(robot, rough, TrajoptOptions())
+
+
+def test_options_that_shape_the_expressions_change_the_keys(robot):
+    """Cost weights and the Hessian choice change the kernels they enter, so their keys."""
+    flat = make_terrain("flat", length=1.5, width=1.0)
+    base = _keys(robot, flat, TrajoptOptions())
+    heavier = _keys(robot, flat, TrajoptOptions(weights=CostWeights(torque=2.0)))
+    assert base["knot_grad"] != heavier["knot_grad"]
+    assert base["knot_points"] == heavier["knot_points"]
+    gauss_newton = _keys(robot, flat, TrajoptOptions(hessian="gauss_newton"))
+    assert base["knot_hess"] != gauss_newton["knot_hess"]
+    assert base["knot_jac"] == gauss_newton["knot_jac"]
