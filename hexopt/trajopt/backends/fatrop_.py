@@ -2,7 +2,9 @@
 
 The stage of knot ``k`` has state ``[δ_k, v_k]`` (``2 nv``) and control ``[a_k, f_k]``; its
 rows are ordered ``[gap_k, path_k]`` by the transcription. fatrop differentiates the NLP graph
-itself (CasADi AD) and needs a stage-wise Hessian.
+itself (CasADi AD): CasADi 3.8's fatrop interface rejects ``grad_f``/``jac_g``/``hess_lag``
+("Unknown option: grad_f"), although its init would use functions of those names; so the
+compiled kernels do not reach it. It needs a stage-wise Hessian.
 """
 
 from __future__ import annotations
