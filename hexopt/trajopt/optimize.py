@@ -171,7 +171,7 @@ def prepare_problem(
 
         twin = SymbolicTwin(robot)
     mu = plan.mu if options.mu is None else options.mu
-    stagewise = backend_for(options).capabilities.stagewise_hessian
+    stagewise = backend_for(options).capabilities_for(options).stagewise_hessian
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start
     return PreparedProblem(schedule, guess, nlp, mu, plan.robot, times)

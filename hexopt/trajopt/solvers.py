@@ -27,11 +27,16 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from hexopt.errors import SolverNotFoundError
+from hexopt.errors import HexoptError, SolverNotFoundError
 from hexopt.trajopt.backends import BACKENDS, backend_for
 from hexopt.trajopt.options import QP_SOLVERS, SOLVERS, TrajoptOptions
 from hexopt.trajopt.progress import iteration_callback
 from hexopt.trajopt.transcription import WalkingNLP
+
+
+class SolverSetupError(HexoptError):
+    """A back-end loads but cannot be set up for this NLP (e.g. a structure it cannot handle)."""
+
 
 SUCCESS_STATUSES = {"Solve_Succeeded", "Solved_To_Acceptable_Level", "SUCCESS", "Success"}
 
@@ -84,6 +89,8 @@ def make_solver(
 
     Raises:
         SolverNotFoundError: the back-end (or the QP solver of sqpmethod) is not available.
+        SolverSetupError: the back-end refuses the NLP (sqpmethod/hpipm: a terminal stage with
+            controls, see :mod:`hexopt.trajopt.backends.sqpmethod_`).
 
     """
     backend = backend_for(options)
@@ -91,11 +98,19 @@ def make_solver(
         raise SolverNotFoundError(backend.display_name(options), available_solvers())
     settings = {"expand": options.expand, "print_time": False} | backend.settings(nlp, options)
     callback = None
-    if on_iteration is not None and backend.capabilities.iteration_callback:
+    if on_iteration is not None and backend.capabilities_for(options).iteration_callback:
         callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration)
         settings |= {"iteration_callback": callback}
     start = time.perf_counter()
-    solver = ca.nlpsol("walking_nlp", backend.plugin, nlp.nlp, settings)
+    try:
+        solver = ca.nlpsol("walking_nlp", backend.plugin, nlp.nlp, settings)
+    except RuntimeError as error:  # the back-end refuses this NLP's structure
+        lines = [line for line in str(error).splitlines() if line.strip()]
+        reason = next((line for line in lines if "Assertion" in line), lines[-1])
+        raise SolverSetupError(
+            f"{backend.display_name(options)} cannot take this NLP: {reason[:300]}",
+            hint=f"use another solver (available: {', '.join(available_solvers())})",
+        ) from error
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
     setattr(solver, "hexopt_name", backend.display_name(options))
     return solver, time.perf_counter() - start

@@ -37,6 +37,10 @@ class Backend(ABC):
     plugin: str
     capabilities: Capabilities
 
+    def capabilities_for(self, options: TrajoptOptions) -> Capabilities:
+        """The capabilities with these options (a QP solver may add needs)."""
+        return self.capabilities
+
     def display_name(self, options: TrajoptOptions) -> str:
         """Name in results (e.g. ``sqpmethod/hpipm``)."""
         return self.name

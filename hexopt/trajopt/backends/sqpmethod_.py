@@ -2,13 +2,17 @@
 
 ``qpoases`` (dense active set: slow at this size), ``osqp`` (first order: its inexact QP
 solutions keep SQP from converging) or ``hpipm`` (structure-exploiting interior point, the
-OCS2 route; here without its stage structure, so HPIPM sees one dense stage). sqpmethod
+OCS2 route: given the stage structure like fatrop, and a stage-wise Hessian; CasADi's HPIPM
+interface then accepts the Jacobian and Hessian blocks but wants a terminal stage without
+controls, where this transcription's last knot has accelerations and forces, so its set-up
+stops with "total.nnz() == nx_" failed). sqpmethod
 differentiates the NLP graph itself: its Hessian is the full symmetric one, where the structured
 ``hess_lag`` is an upper triangle.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from hexopt.trajopt.backends.backend import Backend, Capabilities
@@ -23,6 +27,12 @@ class SqpmethodBackend(Backend):
     capabilities = Capabilities(
         custom_derivatives=False, iteration_callback=True, stagewise_hessian=False
     )
+
+    def capabilities_for(self, options: TrajoptOptions) -> Capabilities:
+        """HPIPM's Riccati recursion needs a stage-wise Hessian."""
+        if options.qp_solver == "hpipm":
+            return replace(self.capabilities, stagewise_hessian=True)
+        return self.capabilities
 
     def display_name(self, options: TrajoptOptions) -> str:
         """``sqpmethod/<qp solver>``."""
@@ -45,9 +55,10 @@ class SqpmethodBackend(Backend):
                          "polishing": True, "adaptive_rho": True},
                 "warm_start_primal": True,
             }  # fmt: skip
-        else:
-            qp |= {"hpipm": {"iter_max": 200, "tol_stat": 1e-8, "tol_eq": 1e-8,
-                             "tol_ineq": 1e-8, "tol_comp": 1e-8}}  # fmt: skip
+        else:  # hpipm: the OCP stage structure (as for fatrop; its auto-detection fails here)
+            n, nv = len(nlp.path_rows), nlp.nv
+            qp |= {"N": n - 1, "nx": [2 * nv] * n, "nu": [nlp.stage_size - 2 * nv] * n,
+                   "ng": list(nlp.path_rows)}  # fmt: skip
         return {
             "qpsol": options.qp_solver,
             "qpsol_options": qp,
