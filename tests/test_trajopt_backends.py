@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from hexopt.trajopt.backends import BACKENDS, backend_for
 from hexopt.trajopt.options import SOLVERS, TrajoptOptions
@@ -69,3 +70,22 @@ def test_stagewise_backend_gets_no_cost_coupling_knots():
             w = nlp.w0 + 0.1 * np.random.default_rng(0).standard_normal(nlp.w0.size)
         rates.append(float(np.asarray(nlp.outputs(w)[-1])[-1, 0]))
     assert rates[0] > 0.0 and rates[1] == 0.0
+
+
+@pytest.mark.solvers
+def test_hpipm_refusal_is_one_clear_error():
+    """sqpmethod/hpipm gets the stage structure, but CasADi's HPIPM wants a terminal stage
+    without controls: make_solver raises SolverSetupError naming the failed check (no crash)."""
+    from hexopt.robot import load_robot
+    from hexopt.terrain.registry import make_terrain
+    from hexopt.trajopt.optimize import prepare_problem
+    from hexopt.trajopt.solvers import SolverSetupError, make_solver
+    from hexopt.trajopt.standard_plans import tripod_walk_plan
+
+    robot = load_robot("snake_monster")
+    terrain = make_terrain("flat", length=1.5, width=1.0)
+    plan = tripod_walk_plan(robot, terrain, 1, 0.06)
+    options = TrajoptOptions(solver="sqpmethod", qp_solver="hpipm", knots_per_phase=2)
+    prepared = prepare_problem(plan, terrain, robot, options)
+    with pytest.raises(SolverSetupError, match="sqpmethod/hpipm cannot take this NLP"):
+        make_solver(prepared.nlp, options)
