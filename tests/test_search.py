@@ -318,9 +318,10 @@ def test_body_turns_towards_the_walking_direction(robot, geom):
 
 
 def fixed_stride(geom):
-    """Planner options of the search before adaptive steps: every step within the stride."""
+    """Planner options of the search before adaptive steps and routes: every step within the
+    stride, straight to the goal."""
     stride = geom.default_stride()
-    return {"stride": stride, "max_stride": stride, "stretch_levels": 0}
+    return {"stride": stride, "max_stride": stride, "stretch_levels": 0, "route": False}
 
 
 def swing_steps(plan):
