@@ -1,6 +1,7 @@
 """Ctrl-C: the first SIGINT stops the NLP solver after its iteration; nothing is written."""
 
 import os
+import pty
 import re
 import signal
 import subprocess
@@ -52,29 +53,47 @@ def test_block_without_sigint_runs_normally():
 
 
 def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
-    """A real SIGINT while IPOPT iterates inside a real ``hexopt plan``: exit 130 within 5 s
-    of the signal, "interrupted" on stderr, no diagnosis or pictures, no output folder."""
+    """A real SIGINT while IPOPT iterates inside a real ``hexopt plan`` run at a terminal: exit
+    130 within 5 s of the signal, "interrupted" on stderr, no diagnosis or pictures, no output
+    folder."""
     out = tmp_path / "new" / "out"
+    # stderr on a pseudo-terminal, as for a user pressing Ctrl-C: the NLP progress line (which
+    # counts IPOPT's iterations) is redrawn every second, not every 30 s as into a pipe.
+    leader, follower = pty.openpty()
     process = subprocess.Popen(
         [sys.executable, "-m", "hexopt", "plan", str(problems_dir() / "flat.toml")]
-        + ["--goal", "0.4", "0", "--out", str(out), "--pictures", "none"],
+        + ["--out", str(out), "--pictures", "none"],
         stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+        stderr=follower,
+        cwd=tmp_path,
     )
+    os.close(follower)
     seen = bytearray()
 
     def read() -> None:
-        assert process.stderr is not None
-        while chunk := process.stderr.read1(4096):
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:  # the terminal closed with the process
+                return
+            if not chunk:
+                return
             seen.extend(chunk)
 
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
     deadline = time.monotonic() + 240
-    while not re.search(rb"iteration [1-9]\d* ", seen):  # IPOPT is iterating (NLP progress)
+    nlp_started = None
+    # IPOPT is iterating: its progress line counts iterations, or the NLP stage (build ~1 s with
+    # cached kernels, then ~100 iterations on the whole flat walk) has run for 8 s
+    while not re.search(rb"iteration [1-9]\d* ", seen):
         assert process.poll() is None, seen.decode(errors="replace")
         assert time.monotonic() < deadline, "the NLP never started iterating"
-        time.sleep(0.1)
+        if nlp_started is None and b"trajectory NLP ..." in seen:
+            nlp_started = time.monotonic()
+        if nlp_started is not None and time.monotonic() > nlp_started + 8.0:
+            break
+        time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     try:
         code = process.wait(timeout=5.0)
@@ -82,6 +101,7 @@ def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
         if process.poll() is None:
             process.kill()
     reader.join(timeout=5)
+    os.close(leader)
     text = seen.decode(errors="replace")
     assert code == 130, text
     assert "interrupted" in text
