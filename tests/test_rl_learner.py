@@ -72,3 +72,23 @@ def test_bad_settings_are_refused():
         LearnerConfig(variant="sprint")
     with pytest.raises(ConfigError):
         LearnerConfig(episodes=0)
+
+
+def test_extracted_model_is_the_value_in_raw_features():
+    """The model file's cost on raw features equals σ(−(scale · θᵀ(φ − mean)/std + offset)),
+    the learner's own cost on standardised features."""
+    from scipy.special import expit
+
+    from hexopt.learning.model import FeatureSpec
+    from hexopt.learning.reinforcement.extraction import extract_model
+    from hexopt.learning.reinforcement.value_function import LinearValue
+
+    rng = np.random.default_rng(1)
+    n = 115
+    value = LinearValue(rng.normal(size=n + 2))
+    mean, std = rng.uniform(0.2, 0.9, n), rng.uniform(0.1, 0.4, n)
+    spec = FeatureSpec.templates("115", 1.0, 0.01)
+    model = extract_model(value, spec, (mean, std), 2.5, -0.3, "rl-test", {})
+    phi = rng.uniform(0, 1, (7, n))
+    expected = expit(-(2.5 * value.terrain_value((phi - mean) / std) - 0.3))
+    np.testing.assert_allclose(model.cost_from_inputs(phi), expected, rtol=1e-12)

@@ -2,7 +2,8 @@
 
 Writes ``DIR/costmap.npz`` (same grid as the terrain; see :mod:`hexopt.learning.costmap`) and
 ``DIR/costmap.png`` (terrain and cost side by side). ``MODEL`` is ``default`` (the shipped
-L1-LR), ``oracle``, or a model file (``.json`` L1-LR, ``.joblib`` forest).
+L1-LR), ``oracle``, ``rl`` (the shipped model learned by ``hexopt learn rl``), or a model file
+(``.json`` L1-LR, ``.joblib`` forest).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--model",
         default="default",
         metavar="MODEL",
-        help="'default' (shipped L1-LR), 'oracle', or a model file (.json / .joblib)",
+        help="'default' (shipped L1-LR), 'oracle', 'rl' (shipped RL model), or a model file",
     )
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     parser.add_argument(

@@ -5,6 +5,9 @@
   CSV, PNG and JSON.
 - ``hexopt experiments default-model [--out PATH]``: retrain the shipped default L1-LR model
   (:mod:`hexopt.learning.training`).
+- ``hexopt experiments rl [--seeds N] [--rl MODEL] [--out DIR]``: the RL cost beside L1-LR,
+  forest, oracle and geometric costs on held-out terrains: walk success in MuJoCo and cost-map
+  accuracy (:mod:`hexopt.learning.reinforcement.experiment`).
 - ``hexopt experiments train --labels CSV ... --learner l1lr|forest|forest-regressor --out
   FILE``: train a model on label files (from ``hexopt label``) and/or ``--oracle-terrain NAME``
   patches labelled by the oracle; ``.json`` for L1-LR, ``.joblib`` for forests; use it with
@@ -63,7 +66,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument("--seed", type=int, default=0)
     train.add_argument("--out", type=Path, required=True, help="model file (.json / .joblib)")
     train.set_defaults(func=run_train)
+    rl = sub.add_parser("rl", help="RL cost vs L1-LR, forest, oracle, geometric: walks in MuJoCo")
+    rl.add_argument("--out", type=Path, default=Path("rl_experiment"), help="output folder")
+    rl.add_argument("--seeds", type=int, default=6, help="held-out terrains per family [6]")
+    rl.add_argument("--rl", default="rl", help="RL model: 'rl' (shipped) or a file [rl]")
+    rl.set_defaults(func=run_rl)
     parser.set_defaults(func=lambda args: parser.print_help() or 2)
+
+
+def run_rl(args: argparse.Namespace) -> int:
+    """Compare the RL cost with the others on held-out terrains (walks in MuJoCo)."""
+    from hexopt.learning.reinforcement.experiment import markdown_table, run_rl_experiment
+
+    summary = run_rl_experiment(args.out, seeds=args.seeds, rl_model=args.rl)
+    print(markdown_table(summary))
+    print(f"wrote rl_experiment.csv/.md/.png/.json in {args.out} ({summary['wall_time_s']} s)")
+    return 0
 
 
 def run_tables(args: argparse.Namespace) -> int:

@@ -21,7 +21,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rl.add_argument("--episodes", type=int, default=20, help="episodes [20]")
     rl.add_argument(
         "--terrains",
-        default="stones,trench,rubble,blocks,flat",
+        default="stones,trench,rubble",
         metavar="FAMILIES",
         help="comma-separated terrain families (stones, trench, rubble, blocks, stairs, flat)",
     )

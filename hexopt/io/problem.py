@@ -6,7 +6,7 @@
     [robot]    name = "snake_monster"     # or urdf = "path"; body_height = 0.18 (optional) [m]
     [terrain]  generator = "fractal"      # + its parameters, or file = "map.npz" (+ resolution,
                                           #   height_range, origin), relative to this file
-    [costmap]  model = "default"          # "default" | "oracle" | path of a model file
+    [costmap]  model = "default"          # "default" | "oracle" | "rl" | path of a model file
     [start]    x = 0.0  y = 0.0  yaw = 0.0
     [goal]     x = 1.5  y = 0.0  tolerance = 0.1   # yaw = ... (optional) [rad]
     [gait]     type = "tripod"            # GaitOptions
@@ -87,7 +87,8 @@ class Problem:
         description: Free text.
         path: The file it was read from.
         robot, terrain, start, goal: The scenario.
-        costmap_model: ``"default"``, ``"oracle"`` or the path of a model file.
+        costmap_model: ``"default"``, ``"oracle"``, ``"rl"`` (the shipped RL model) or the
+            path of a model file.
         gait, planner: Options of the gait and the footstep search.
         trajopt: :class:`hexopt.trajopt.options.TrajoptOptions` of the ``[trajopt]`` table.
         output_dir: Where outputs go (relative to the working directory unless absolute).
@@ -251,7 +252,7 @@ def _goal(table: dict[str, Any], path: Path) -> GoalRegion:
 def _costmap(table: dict[str, Any], path: Path, base_dir: Path) -> str:
     _check_keys(table, ("model",), path, "costmap")
     model = _string(table, "model", path, "costmap", default="default")
-    if model in ("default", "oracle"):
+    if model in ("default", "oracle", "rl"):  # "rl": hexopt.learning.model_io.SHIPPED_MODELS
         return model
     file = Path(model)
     return str(file if file.is_absolute() else base_dir / file)

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexopt.errors import ConfigError, InputFileError
 from hexopt.io.atomic import write_npz_atomic
 from hexopt.learning.model import FootholdModel, L1LogisticModel, oracle_model
-from hexopt.learning.model_io import load_default_model, load_model
+from hexopt.learning.model_io import SHIPPED_MODELS, load_default_model, load_model
 from hexopt.learning.oracle import OracleConfig
 from hexopt.progress import progress_bar
 from hexopt.terrain.heightmap import HeightMap
@@ -118,11 +118,16 @@ def resolve_model(
     heightmap: HeightMap,
     oracle_config: OracleConfig | None = None,
 ) -> FootholdModel:
-    """``None`` → the shipped default, ``"oracle"`` → the oracle, a path → that file."""
+    """``None``/``"default"``, ``"oracle"``, a shipped name (``"rl"``), or a model path.
+
+    A shipped name is a key of :data:`~hexopt.learning.model_io.SHIPPED_MODELS`.
+    """
     if model is None or (isinstance(model, str) and model == "default"):
         return load_default_model()
     if isinstance(model, str) and model == "oracle":
         return oracle_model(heightmap.resolution, oracle_config)
+    if isinstance(model, str) and model in SHIPPED_MODELS:
+        return load_model(SHIPPED_MODELS[model])
     if isinstance(model, str | Path):
         return load_model(model)
     if isinstance(model, FootholdModel):

@@ -35,6 +35,8 @@ FORMAT = "hexopt-foothold-model"
 VERSION = 1
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 DEFAULT_MODEL = MODELS_DIR / "default.json"
+#: Shipped models loadable by name (``--model NAME``, a problem's ``[costmap] model``).
+SHIPPED_MODELS = {"rl": MODELS_DIR / "rl.json"}
 
 
 def _header(model: FootholdModel) -> dict[str, Any]:

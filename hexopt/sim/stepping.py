@@ -15,7 +15,7 @@ followed by ``settle_time`` holding the final targets.
 
 - ``slip`` [m]: largest horizontal displacement of a foot while it should stand — stance feet
   over the whole step, landed swing feet over the settle time;
-- ``landing_error`` [m]: largest distance of a landed swing foot from its chosen foothold (a
+- ``landing_error`` [m]: largest distance of a landed swing foot from where it was aimed (a
   foot that slid off an edge or stopped on a rim);
 - ``tilt_error`` [rad]: rotation angle between the simulated and the planned final body
   orientation; ``tilt`` [rad]: angle of the body's z axis from the vertical;

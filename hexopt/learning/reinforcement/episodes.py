@@ -4,14 +4,15 @@ At each step the footstep search's expansion (:class:`~hexopt.footsteps.search.F
 with the cost map of the current extracted model) proposes the children of the current state —
 body poses × swing-leg footholds that are reachable, collision-free and statically stable;
 the episode takes the child of highest value ``V`` (:mod:`.value_function`), or with
-probability ``ε`` a child drawn uniformly (exploration). The step is simulated
+probability ``ε`` explores: a child drawn uniformly with some swing feet moved to random nearby
+cells, holes and edges included (:attr:`EpisodeConfig.epsilon`). The step is simulated
 (:class:`~hexopt.sim.stepping.SteppingEnv`), its reward computed (:mod:`.rewards`) and the
 state recorded. The episode ends at a fall, at the goal (goal-directed variant), when the
 expansion has no child (stuck), or after ``max_steps``.
 
 Besides the states and rewards, every landed swing foot is recorded with the features of its
-foothold and whether it **held** (landed within ``hold_tolerance`` of the foothold, slipped
-less than that and touches the ground): the data that scales the learned terrain value to a
+foothold and whether it **held** (stayed within ``hold_tolerance`` of where it was put down,
+slipped less than that and touches the ground): the data that scales the learned terrain value to a
 cost (:mod:`.extraction`).
 
 :class:`Episode` is stepped from outside (:meth:`Episode.command`, then
@@ -46,21 +47,30 @@ class EpisodeConfig:
     """How an episode runs.
 
     Attributes:
-        epsilon: Probability of a uniformly random child (exploration).
+        epsilon: Probability of exploring: a uniformly random child, each of whose swing feet
+            is moved with probability ½ to a random candidate cell within ``explore_radius``
+            (any cell: the search's own filters would never let the robot learn what a hole
+            or an edge does to it).
+        explore_radius: Radius [m] of the exploring foothold draw.
         max_steps: Steps before the episode stops.
         goal_x: Goal ``x`` [m] of the goal-directed variant (start at the origin, facing +x).
         goal_tolerance: Goal radius [m].
         children: Children of the expansion the value function chooses among.
         hold_tolerance: Landing error and slip [m] below which a foot held.
+        placement_error: Standard deviation [m] of the horizontal error with which a swing
+            foot is put down (each axis): the controller aims at the foothold plus this
+            error, as a real robot would (the oracle's placement margin is 1 cm too).
 
     """
 
-    epsilon: float = 0.2
+    epsilon: float = 0.3
+    explore_radius: float = 0.08
     max_steps: int = 30
     goal_x: float = 1.0
     goal_tolerance: float = 0.08
     children: int = 64
     hold_tolerance: float = 0.02
+    placement_error: float = 0.01
 
 
 @dataclass
@@ -155,24 +165,48 @@ class Episode:
         rec = self.record_
         rec.end, rec.fell, rec.success = end, fell, success
 
+    def _explore(self, child: SearchNode, swing: NDArray[np.bool_]) -> SearchNode:
+        """``child`` with swing feet moved to random nearby candidates (exploration).
+
+        Each swing foot moves with probability ½ to a candidate cell within
+        ``explore_radius`` of its foothold — any cell, holes and edges included.
+        """
+        points = self.search.cands.points
+        feet = child.feet.copy()
+        for leg in np.flatnonzero(swing):
+            if self.rng.random() >= 0.5:
+                continue
+            near = np.flatnonzero(
+                np.hypot(*(points[:, :2] - feet[leg, :2]).T) <= self.cfg.explore_radius
+            )
+            if len(near):
+                feet[leg] = points[near[int(self.rng.integers(len(near)))]]
+        dist = child.dist
+        return SearchNode(child.phase, feet, child.feet_cost, child.body, child.g, child.f,
+                          child.margin, dist, child.parent)  # fmt: skip
+
     def command(self) -> StepCommand | None:
         """The next step (None if the episode is over or the expansion has no child)."""
         if self.done:
             return None
+        cfg = self.cfg
         phase = self.node.phase
         children = self.search.expand([self.node], self.goal, SearchStats(), self.cfg.children)
         if not children:
             self._finish("stuck", fell=False, success=False)
             return None
-        if self.rng.random() < self.cfg.epsilon:
-            child = children[int(self.rng.integers(len(children)))]
+        swing = self.gait.swing_mask(phase)
+        if self.rng.random() < cfg.epsilon:
+            child = self._explore(children[int(self.rng.integers(len(children)))], swing)
         else:
             values = self.value.value(np.stack([self._state(c) for c in children]))
             child = children[int(np.argmax(values))]
         self._pending = child
+        aim = child.feet.copy()
+        aim[swing, :2] += self.rng.normal(0.0, cfg.placement_error, (int(swing.sum()), 2))
         return StepCommand(
-            swing=self.gait.swing_mask(phase),
-            feet_after=child.feet,
+            swing=swing,
+            feet_after=aim,
             body_before=self.node.body,
             body_after=child.body,
             duration=float(self.gait.phase_durations[phase % self.gait.n_phases]),

@@ -1,6 +1,7 @@
 r"""The terrain cost extracted from the value function, as a foothold model file.
 
-The value function's terrain term for one foot is :math:`u(p) = \theta^\top \phi(p)`
+The value function's terrain term for one foot is :math:`u(p) = \theta^\top \phi(p)` (on
+standardised features, folded back into the weights at the end)
 (:mod:`.value_function`): higher is better. A foothold model needs a cost in [0, 1] with 0.5
 the line between "a foot may land" and "it may not", so the extraction keeps the direction
 ``θ`` the learner found and fits only a scale ``a`` and offset ``c`` — a one-dimensional
@@ -24,7 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize
 from scipy.special import expit
 
@@ -38,6 +39,10 @@ CALIBRATION_RIDGE = 1e-3
 def calibrate(terrain_values: ArrayLike, held: ArrayLike) -> tuple[float, float]:
     """Fit ``P(held) = σ(a u + c)`` by maximum likelihood, ``a ≥ 0``; ``(0, 0)`` without data.
 
+    The classes are weighted to equal total weight: feet that fail are rare (most footholds
+    hold) but a fall costs far more than a poorer foothold, so the cost crosses 0.5 where the
+    terrain value separates held from failed feet, not where failures become the majority.
+
     Args:
         terrain_values: ``[F]`` terrain values ``u`` of landed feet.
         held: ``[F]`` whether each held.
@@ -49,11 +54,13 @@ def calibrate(terrain_values: ArrayLike, held: ArrayLike) -> tuple[float, float]
         return 0.0, 0.0
     scale = float(np.std(u)) or 1.0
 
+    weight = np.where(y > 0.5, 0.5 / y.mean(), 0.5 / (1.0 - y.mean()))  # balanced classes
+
     def loss(p: np.ndarray) -> tuple[float, np.ndarray]:
         z = p[0] * u / scale + p[1]
         prob = expit(z)
-        nll = np.mean(np.logaddexp(0.0, z) - y * z) + CALIBRATION_RIDGE * float(p @ p)
-        g = prob - y
+        nll = np.mean(weight * (np.logaddexp(0.0, z) - y * z)) + CALIBRATION_RIDGE * float(p @ p)
+        g = weight * (prob - y)
         grad = np.array([np.mean(g * u / scale), np.mean(g)]) + 2 * CALIBRATION_RIDGE * p
         return float(nll), grad
 
@@ -64,10 +71,19 @@ def calibrate(terrain_values: ArrayLike, held: ArrayLike) -> tuple[float, float]
 def extract_model(
     value: LinearValue,
     spec: FeatureSpec,
+    scaling: tuple[NDArray[np.float64], NDArray[np.float64]],
     scale: float,
     offset: float,
     name: str,
     info: dict[str, Any],
 ) -> L1LogisticModel:
-    """The foothold model ``cost = σ(−(scale · θᵀφ + offset))`` of a value function."""
-    return L1LogisticModel(name, spec, info, scale * value.theta, float(offset), 0.0)
+    """The foothold model ``cost = σ(−(scale · u + offset))`` of a value function.
+
+    The value saw standardised features ``(φ − mean) / std`` (``scaling``), so
+    ``u = θᵀ(φ − mean)/std``: the model's weights are ``scale · θ / std`` and its intercept
+    ``offset − scale · θᵀ(mean / std)``, a model on the raw features of ``spec``.
+    """
+    mean, std = scaling
+    weights = scale * value.theta / std
+    intercept = float(offset - scale * value.theta @ (mean / std))
+    return L1LogisticModel(name, spec, info, weights, intercept, 0.0)

@@ -32,6 +32,7 @@ from hexopt.errors import ConfigError, InputFileError
 from hexopt.io.atomic import ensure_output_dir, write_npz_atomic
 from hexopt.learning.model import FeatureSpec
 from hexopt.learning.model_io import save_model
+from hexopt.learning.reinforcement.cell_features import cell_features, feature_count
 from hexopt.learning.reinforcement.curve import plot_curve, success_rates, write_curve_csv
 from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, EpisodeRecord
 from hexopt.learning.reinforcement.extraction import calibrate, extract_model
@@ -41,8 +42,13 @@ from hexopt.learning.reinforcement.terrains import check_families, draw_terrain
 from hexopt.learning.reinforcement.value_function import LinearValue
 
 CHECKPOINT = "checkpoint.npz"
-#: Bank and bandwidth of the value's template features (those of the shipped L1-LR model).
-DEFAULT_BANK, DEFAULT_H = "115", 50.0
+#: Bank and bandwidth of the value's template features: the seed's 115 templates with a wide
+#: kernel. At the seed's h = 50 m⁻² every feature of a patch crossing a 10–25 cm drop is
+#: exp(−50 · ~1 m²) ≈ 0, so a stone top of 9 cm and the floor beside it look alike; at
+#: h = 1 m⁻² they differ. Measured (logistic regression on exact truth of held-out stones
+#: 9–14 cm and trenches 4–12 cm): h = 50 accepts 35 % of safe stone cells, h = 3: 98.5 %,
+#: h = 1: 100 %, all rejecting 100 % of the stone holes and 97 % of the trench floors.
+DEFAULT_BANK, DEFAULT_H = "115", 1.0
 
 
 @dataclass(frozen=True)
@@ -66,11 +72,11 @@ class LearnerConfig:
 
     variant: str = "goal"
     episodes: int = 20
-    families: tuple[str, ...] = ("stones", "trench", "rubble", "blocks", "flat")
+    families: tuple[str, ...] = ("stones", "trench", "rubble")
     seed: int = 0
     parallel: int = 2
-    learning_rate: float = 0.5
-    epochs: int = 20
+    learning_rate: float = 0.3
+    epochs: int = 10
     robot: str = "snake_monster"
     resolution: float = 0.01
     rewards: RewardConfig = field(default_factory=RewardConfig)
@@ -192,22 +198,37 @@ class _World:
         self.gait = make_gait(GaitOptions(), self.robot.leg_names, self.robot.hip_positions)
         self.sim = StepSimulator(SteppingOptions(workers=config.parallel))
         self.spec = FeatureSpec.templates(DEFAULT_BANK, DEFAULT_H, config.resolution)
+        self.scaling = feature_scaling(self.spec, config.families, config.resolution)
+
+
+def feature_scaling(
+    spec: FeatureSpec, families: tuple[str, ...], resolution: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Mean and standard deviation ``([n], [n])`` of the features on reference terrains.
+
+    One map of each training family (seed 0). The value function sees standardised features
+    ``(φ − mean) / std``: the raw template features are strongly correlated and far from
+    zero-mean, which makes plain gradient descent crawl; standardising keeps the value linear
+    in the features (the extracted model folds the scaling into its weights).
+    """
+    blocks = []
+    for family in families:
+        features = cell_features(draw_terrain(family, 0, resolution), spec)
+        blocks.append(features[np.isfinite(features).all(axis=2)].astype(np.float64))
+    stacked = np.concatenate(blocks)
+    return stacked.mean(axis=0), np.maximum(stacked.std(axis=0), 1e-6)
 
 
 def _episode(
     world: _World, config: LearnerConfig, state: LearnerState, index: int
 ) -> tuple[Episode, dict[str, Any]]:
-    from hexopt.features import feature_map
-
     rng = np.random.default_rng([config.seed, index])
     family = config.families[int(rng.integers(len(config.families)))]
     terrain_seed = int(rng.integers(2**31))
     terrain = draw_terrain(family, terrain_seed, config.resolution)
-    spec = world.spec
-    features = feature_map(
-        terrain, spec.template_bank(), spec.bandwidth, spec.patch_spec(), workers=1
-    )
-    u = np.nan_to_num(features.astype(np.float64)) @ state.value.theta
+    mean, std = world.scaling
+    features = (cell_features(terrain, world.spec) - mean) / std
+    u = np.nan_to_num(features) @ state.value.theta
     cost = expit(-(state.scale * u + state.offset))
     env = world.sim.make_env(world.robot, terrain)
     episode = Episode(
@@ -272,7 +293,7 @@ def learn(
     checkpoint = folder / CHECKPOINT
     world = _World(config)
     state = _load_checkpoint(checkpoint, config) or LearnerState(
-        LinearValue.zeros(len(world.spec.template_bank()))
+        LinearValue.zeros(feature_count(world.spec))
     )
     bar = progress_bar(
         total=config.episodes, initial=state.done, desc=f"learn rl ({config.variant})",
@@ -293,10 +314,16 @@ def learn(
     finally:
         bar.close()
         world.sim.close()
-    return state, write_outputs(folder, config, state, world.spec)
+    return state, write_outputs(folder, config, state, world.spec, world.scaling)
 
 
-def write_outputs(folder: Path, config: LearnerConfig, state: LearnerState, spec: Any) -> Path:
+def write_outputs(
+    folder: Path,
+    config: LearnerConfig,
+    state: LearnerState,
+    spec: FeatureSpec,
+    scaling: tuple[NDArray[np.float64], NDArray[np.float64]],
+) -> Path:
     """Write ``model.json``, ``curve.csv`` and ``curve.png`` of a finished run."""
     held = np.asarray(state.foot_held, dtype=float)
     info = {
@@ -314,8 +341,9 @@ def write_outputs(folder: Path, config: LearnerConfig, state: LearnerState, spec
         "success_rate_last_10": state.rows[-1]["success_rate"] if state.rows else None,
         "wall_time_s": round(state.wall_time, 1),
     }
-    model = extract_model(state.value, spec, state.scale, state.offset, f"rl-{config.variant}",
-                          info)  # fmt: skip
+    model = extract_model(
+        state.value, spec, scaling, state.scale, state.offset, f"rl-{config.variant}", info
+    )
     path = save_model(model, folder / "model.json")
     write_curve_csv(state.rows, folder / "curve.csv")
     title = f"hexopt learn rl --variant {config.variant}: {state.done} episodes"

@@ -28,18 +28,20 @@ class RewardConfig:
         variant: ``"goal"`` (goal-directed) or ``"wander"``.
         time_penalty: Cost of one step, goal-directed variant.
         goal_bonus: Reward on reaching the goal, goal-directed variant.
-        time_bonus: Reward of one step survived, wander variant.
+        time_bonus: Reward of one step survived, wander variant (1: a step that holds earns
+            about 1, a step that loses a foot about 0, so surviving is what pays).
         fall_penalty: Penalty on a fall (both variants).
-        gamma: Discount of the wander returns, in [0, 1).
+        gamma: Discount of the wander returns, in [0, 1) (0.5: a state is credited mostly
+            for the next two steps, so the end of an episode does not colour the early states).
 
     """
 
     variant: str = "goal"
     time_penalty: float = 0.1
     goal_bonus: float = 5.0
-    time_bonus: float = 0.1
+    time_bonus: float = 1.0
     fall_penalty: float = 5.0
-    gamma: float = 0.8
+    gamma: float = 0.5
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
