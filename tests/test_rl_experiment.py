@@ -35,9 +35,9 @@ def test_markdown_table_lists_every_model_and_family():
     """One row per model; each family's cell says k/n with a Wilson interval."""
     table = {
         f"{m}/{f}": {"walks": 2, "successes": 1, "rate": 0.5, "wilson95": [0.09, 0.91],
-                     "safe_accepted": 0.9, "holes_rejected": 0.95}
+                     "safe_accepted": 0.9, "holes_rejected": 0.95, "auc": 0.99}
         for m in MODELS for f in FAMILIES
     }  # fmt: skip
     text = markdown_table({"table": table})
     assert all(f"| {m} |" in text for m in MODELS)
-    assert "1/2 (9–91 %)" in text and "90.0 % / 95.0 %" in text
+    assert "1/2 (9–91 %)" in text and "90.0 % / 95.0 % / 0.99" in text

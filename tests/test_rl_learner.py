@@ -38,7 +38,7 @@ def test_run_writes_model_curve_and_resumes(tmp_path):
         rows = list(csv.DictReader(stream))
     assert [int(r["episode"]) for r in rows] == [0, 1]
     model = load_model(model_path)
-    assert model.info["episodes"] == 2 and model.info["variant"] == "goal"
+    assert model.info["episodes"] == 2 and model.info["variant"] == "wander"
     cm = compute_costmap(generators.flat(length=0.4, width=0.4), model)
     assert np.all((cm.cost >= 0) & (cm.cost <= 1))
     more = LearnerConfig(episodes=3, families=("rubble", "stones"), episode=SHORT)

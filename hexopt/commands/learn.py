@@ -17,7 +17,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("learn", help="learn the foothold cost from simulated walks")
     sub = parser.add_subparsers(dest="learner", metavar="LEARNER")
     rl = sub.add_parser("rl", help="reinforcement learning in MuJoCo (model.json + curve)")
-    rl.add_argument("--variant", choices=("goal", "wander"), default="goal", help="[goal]")
+    rl.add_argument("--variant", choices=("goal", "wander"), default="wander", help="[wander]")
     rl.add_argument("--episodes", type=int, default=20, help="episodes [20]")
     rl.add_argument(
         "--terrains",

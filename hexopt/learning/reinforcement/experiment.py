@@ -1,6 +1,7 @@
 """``hexopt experiments rl``: the RL cost beside the supervised ones, on held-out terrains.
 
-**Protocol.** Held-out terrains of the training families (``stones``, ``trench``: seeds
+**Protocol.** Held-out terrains of the training families (``stones`` of 9–14 cm and
+``trench`` of 4–12 cm, the ranges of issue 12's target; seeds
 ``HELD_OUT_SEED + k``, never drawn in training, whose seeds come from
 ``default_rng([seed, episode])``) and of a family absent from training (``blocks``), drawn by
 :func:`~.terrains.draw_terrain`. On each, every cost model gives a cost map:
@@ -17,9 +18,11 @@ the plan executed step by step in MuJoCo (:func:`.walks.plan_and_walk`): success
 found and every simulated step held (no fall, no lost contact, slip ≤ 2 cm). Rates carry
 Wilson 95 % intervals.
 
-**Cost-map accuracy** against the exact truth of stones and trenches (:func:`truth_masks`):
-accepted = fraction of safe cells with cost < 0.5, rejected = fraction of hole cells with
-cost ≥ 0.5 (issue 10's measure).
+**Cost-map accuracy** against the exact truth of stones and trenches (:func:`truth_masks`),
+on the cells beyond the level start platform (``x > EVAL_FROM_X``: stone tops, and the ground
+around the trench): accepted = fraction of safe cells with cost < 0.5, rejected = fraction of
+hole cells with cost ≥ 0.5 (issue 10's measure); and the AUC of the cost between safe and hole
+cells (1: every hole costs more than every safe cell, whatever the threshold).
 
 Writes ``rl_experiment.csv`` (one row per terrain × model), ``rl_experiment.md`` (the tables),
 ``rl_experiment.png`` (success rates with intervals) and ``rl_experiment.json``.
@@ -48,6 +51,8 @@ from hexopt.terrain.heightmap import HeightMap
 
 HELD_OUT_SEED = 900_000
 FAMILIES = ("stones", "trench", "blocks")
+#: The held-out ranges of issue 12's target: stones ≥ 9 cm, trenches ≤ 12 cm [m].
+HELD_OUT_SIZES = {"stones": (0.09, 0.14), "trench": (0.04, 0.12)}
 TRAINING_FAMILIES = ("stones", "trench", "rubble")
 MODELS = ("rl", "l1lr", "forest", "oracle", "geometric")
 GOAL_X = 1.0
@@ -55,6 +60,8 @@ GOAL_X = 1.0
 SAFE_RADIUS = 0.0254 + 0.01
 #: Cells this far [m] below the map's top are on the floor of a stone gap or a trench.
 HOLE_DEPTH = 0.05
+#: Accuracy is measured beyond the start platform (which ends at 0.45 m) [m].
+EVAL_FROM_X = 0.5
 
 
 def truth_masks(terrain: HeightMap) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
@@ -130,8 +137,10 @@ def run_rl_experiment(
     rows: list[dict[str, Any]] = []
     jobs = [(f, HELD_OUT_SEED + k) for f in FAMILIES for k in range(seeds)]
     for family, terrain_seed in progress_bar(jobs, desc="experiments rl", disable=not progress):
-        terrain = draw_terrain(family, terrain_seed)
+        terrain = draw_terrain(family, terrain_seed, size_range=HELD_OUT_SIZES.get(family))
         safe, hole = truth_masks(terrain)
+        beyond = (terrain.x_coords > EVAL_FROM_X)[None, :]
+        safe, hole = safe & beyond, hole & beyond
         for name, (cost, valid) in _cost_maps(terrain, models).items():
             t1 = time.perf_counter()
             from hexopt.learning.reinforcement.walks import plan_and_walk
@@ -149,6 +158,8 @@ def run_rl_experiment(
                 else float("nan"),
                 "holes_rejected": _fraction(cost >= 0.5, hole & valid) if family != "blocks"
                 else float("nan"),
+                "auc": _auc(cost, safe & valid, hole & valid) if family != "blocks"
+                else float("nan"),
                 "time_s": round(time.perf_counter() - t1, 2),
             }  # fmt: skip
             rows.append(row)
@@ -157,6 +168,16 @@ def run_rl_experiment(
     summary = _summary(rows, seeds, forest_time, time.perf_counter() - t0, str(rl_model))
     _write(folder, rows, summary)
     return summary
+
+
+def _auc(cost: NDArray, safe: NDArray[np.bool_], hole: NDArray[np.bool_]) -> float:
+    """P(cost of a random hole cell > cost of a random safe cell), ties half."""
+    if not safe.any() or not hole.any():
+        return float("nan")
+    from scipy.stats import mannwhitneyu
+
+    statistic = mannwhitneyu(cost[hole], cost[safe], alternative="two-sided").statistic
+    return float(statistic / (hole.sum() * safe.sum()))
 
 
 def _fraction(hit: NDArray[np.bool_], mask: NDArray[np.bool_]) -> float:
@@ -174,6 +195,7 @@ def _summary(
             lo, hi = wilson_interval(k, len(sel))
             acc = [r["safe_accepted"] for r in sel if np.isfinite(r["safe_accepted"])]
             rej = [r["holes_rejected"] for r in sel if np.isfinite(r["holes_rejected"])]
+            auc = [r["auc"] for r in sel if np.isfinite(r["auc"])]
             table[f"{model}/{family}"] = {
                 "walks": len(sel),
                 "successes": k,
@@ -181,6 +203,7 @@ def _summary(
                 "wilson95": [lo, hi],
                 "safe_accepted": float(np.mean(acc)) if acc else None,
                 "holes_rejected": float(np.mean(rej)) if rej else None,
+                "auc": float(np.mean(auc)) if auc else None,
             }
     return {
         "protocol": "hexopt experiments rl (hexopt.learning.reinforcement.experiment)",
@@ -198,7 +221,7 @@ def markdown_table(summary: dict[str, Any]) -> str:
     """The summary as a Markdown table: walk successes per family, cost-map accuracy."""
     lines = [
         "| cost model | " + " | ".join(f"{f} walks (95 % CI)" for f in FAMILIES)
-        + " | stones safe acc. / holes rej. | trench safe acc. / holes rej. |",
+        + " | stones: safe acc. / holes rej. / AUC | trench: safe acc. / holes rej. / AUC |",
         "|---" * (len(FAMILIES) + 3) + "|",
     ]  # fmt: skip
     for model in MODELS:
@@ -209,9 +232,11 @@ def markdown_table(summary: dict[str, Any]) -> str:
             cells.append(f"{t['successes']}/{t['walks']} ({100 * lo:.0f}–{100 * hi:.0f} %)")
         for family in ("stones", "trench"):
             t = summary["table"][f"{model}/{family}"]
-            acc, rej = t["safe_accepted"], t["holes_rejected"]
+            acc, rej, auc = t["safe_accepted"], t["holes_rejected"], t["auc"]
             cells.append(
-                "–" if acc is None or rej is None else f"{100 * acc:.1f} % / {100 * rej:.1f} %"
+                "–"
+                if acc is None or rej is None or auc is None
+                else f"{100 * acc:.1f} % / {100 * rej:.1f} % / {auc:.2f}"
             )
         lines.append(f"| {model} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

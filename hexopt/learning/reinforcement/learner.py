@@ -56,7 +56,12 @@ class LearnerConfig:
     """Settings of an RL run.
 
     Attributes:
-        variant: ``"goal"`` or ``"wander"`` (:mod:`.rewards`, :mod:`.returns`).
+        variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`). On
+            our terrains the rough ground lies between the start and the goal, so goal-directed
+            returns (higher near the goal) credit rough-ground features for being late, and
+            the learned terrain value comes out inverted (measured: holes valued above safe
+            cells after 18 episodes); discounted wander returns credit each state for its next
+            steps and rank holes below safe cells (docs/tutorials/06).
         episodes: Episodes in all.
         families: Terrain families drawn from (:mod:`.terrains`).
         seed: Seed of the whole run.
@@ -70,7 +75,7 @@ class LearnerConfig:
 
     """
 
-    variant: str = "goal"
+    variant: str = "wander"
     episodes: int = 20
     families: tuple[str, ...] = ("stones", "trench", "rubble")
     seed: int = 0

@@ -43,8 +43,21 @@ def check_families(names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
     return tuple(names)
 
 
-def draw_terrain(family: str, seed: int, resolution: float = 0.01) -> HeightMap:
+def draw_terrain(
+    family: str,
+    seed: int,
+    resolution: float = 0.01,
+    *,
+    size_range: tuple[float, float] | None = None,
+) -> HeightMap:
     """A random terrain of ``family`` drawn with ``seed`` (module doc).
+
+    Args:
+        family: One of :data:`FAMILIES`.
+        seed: Seed of the parameters and the map.
+        resolution: Grid spacing [m/cell].
+        size_range: Range [m] of the stone side (``stones``) or trench width (``trench``)
+            instead of the module doc's (e.g. the held-out tests' stones ≥ 9 cm).
 
     Raises:
         ConfigError: unknown family.
@@ -56,14 +69,14 @@ def draw_terrain(family: str, seed: int, resolution: float = 0.01) -> HeightMap:
     common["origin"] = (-0.5, -WIDTH / 2)
     start: dict[str, Any] = {"flat_start": FLAT_START}
     if family == "stones":
-        size = rng.uniform(0.08, 0.14)
+        size = rng.uniform(*(size_range or (0.08, 0.14)))
         return generators.stepping_stones(
             **common, **start, stone_size=size, spacing=size + rng.uniform(0.02, 0.05),
             depth=rng.uniform(0.10, 0.25), jitter=0.005, seed=int(seed),
         )  # fmt: skip
     if family == "trench":
         return generators.gap(
-            **common, start_x=rng.uniform(0.5, 0.65), gap_width=rng.uniform(0.04, 0.14),
+            **common, start_x=rng.uniform(0.5, 0.65), gap_width=rng.uniform(*(size_range or (0.04, 0.14))),
             depth=rng.uniform(0.15, 0.30),
         )  # fmt: skip
     if family == "rubble":
