@@ -92,3 +92,15 @@ def test_extracted_model_is_the_value_in_raw_features():
     phi = rng.uniform(0, 1, (7, n))
     expected = expit(-(2.5 * value.terrain_value((phi - mean) / std) - 0.3))
     np.testing.assert_allclose(model.cost_from_inputs(phi), expected, rtol=1e-12)
+
+
+def test_cli_refuses_an_unknown_family_before_writing(tmp_path, capsys):
+    """`hexopt learn rl --terrains moon` exits non-zero with one hexopt error line and writes
+    no output folder."""
+    from hexopt.cli import main
+
+    out = tmp_path / "run"
+    assert main(["learn", "rl", "--terrains", "moon", "--out", str(out)]) != 0
+    err = capsys.readouterr().err
+    assert "hexopt: error" in err and "moon" in err and "Traceback" not in err
+    assert not out.exists()

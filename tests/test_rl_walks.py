@@ -10,6 +10,8 @@ from hexopt.robot import load_robot
 from hexopt.sim.stepping import SteppingEnv
 from hexopt.terrain import generators
 
+pytestmark = pytest.mark.slow  # two plans walked in MuJoCo: ~30 s
+
 
 @pytest.fixture(scope="module")
 def robot():

@@ -246,11 +246,6 @@ def _write(folder: Path, rows: list[dict[str, Any]], summary: dict[str, Any]) ->
     import csv
     import io
 
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
     stream = io.StringIO()
     writer = csv.DictWriter(stream, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
@@ -258,6 +253,16 @@ def _write(folder: Path, rows: list[dict[str, Any]], summary: dict[str, Any]) ->
     write_text_atomic(folder / "rl_experiment.csv", stream.getvalue())
     write_text_atomic(folder / "rl_experiment.md", markdown_table(summary))
     write_json_atomic(folder / "rl_experiment.json", summary)
+    plot_summary(summary, folder / "rl_experiment.png")
+
+
+def plot_summary(summary: dict[str, Any], path: str | Path) -> Path:
+    """Bar chart of the walk success rates per family and model, with Wilson intervals."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(8, 3.6), constrained_layout=True)
     width = 0.8 / len(MODELS)
     for m, model in enumerate(MODELS):
@@ -266,11 +271,13 @@ def _write(folder: Path, rows: list[dict[str, Any]], summary: dict[str, Any]) ->
             lo, hi = t["wilson95"]
             x = f + (m - (len(MODELS) - 1) / 2) * width
             ax.bar(x, t["rate"], width, color=f"C{m}", label=model if f == 0 else None)
-            ax.errorbar(x, t["rate"], [[t["rate"] - lo], [hi - t["rate"]]], color="k", lw=1)
+            low, high = max(0.0, t["rate"] - lo), max(0.0, hi - t["rate"])
+            ax.errorbar(x, t["rate"], [[low], [high]], color="k", lw=1)
     ax.set_xticks(range(len(FAMILIES)))
     ax.set_xticklabels([f + (" (not trained on)" if f == "blocks" else "") for f in FAMILIES])
     ax.set_ylim(0, 1.05)
     ax.set_ylabel("walks that succeed in MuJoCo")
     ax.legend(ncol=len(MODELS), fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.15))
-    save_figure_atomic(fig, folder / "rl_experiment.png", dpi=110)
+    out = save_figure_atomic(fig, path, dpi=110)
     plt.close(fig)
+    return out

@@ -56,12 +56,12 @@ class LearnerConfig:
     """Settings of an RL run.
 
     Attributes:
-        variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`). On
-            our terrains the rough ground lies between the start and the goal, so goal-directed
-            returns (higher near the goal) credit rough-ground features for being late, and
-            the learned terrain value comes out inverted (measured: holes valued above safe
-            cells after 18 episodes); discounted wander returns credit each state for its next
-            steps and rank holes below safe cells (docs/tutorials/06).
+        variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`).
+            Measured with seed 0 (AUC of the terrain value between safe and hole cells of
+            held-out stones and trenches; 1 = every hole valued below every safe cell): wander
+            1.0 after 12 and after 30 episodes; goal-directed 0.0 after 18 episodes (rough
+            ground lies between start and goal, so returns that grow towards the goal first
+            credit rough-ground features for coming late) and 0.90–0.99 after 26.
         episodes: Episodes in all.
         families: Terrain families drawn from (:mod:`.terrains`).
         seed: Seed of the whole run.

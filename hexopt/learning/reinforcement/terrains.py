@@ -75,10 +75,11 @@ def draw_terrain(
             depth=rng.uniform(0.10, 0.25), jitter=0.005, seed=int(seed),
         )  # fmt: skip
     if family == "trench":
+        start_x = rng.uniform(0.5, 0.65)  # draw order: start, width, depth
+        width = rng.uniform(*(size_range or (0.04, 0.14)))
         return generators.gap(
-            **common, start_x=rng.uniform(0.5, 0.65), gap_width=rng.uniform(*(size_range or (0.04, 0.14))),
-            depth=rng.uniform(0.15, 0.30),
-        )  # fmt: skip
+            **common, start_x=start_x, gap_width=width, depth=rng.uniform(0.15, 0.30)
+        )
     if family == "rubble":
         return generators.rubble(
             **common, **start, n_rocks=int(rng.integers(30, 80)),
