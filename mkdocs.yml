@@ -27,6 +27,7 @@ nav:
       - 5. Compare solvers: tutorials/05-compare-solvers.md
       - "6. Does it walk? Replay in MuJoCo": tutorials/06-does-it-walk.md
       - 7. Compare solvers on your problems: tutorials/07-compare-solvers-at-scale.md
+      - 8. Learn the foothold cost from simulated walks: tutorials/08-learn-by-reinforcement.md
   - Solver comparison: solver-comparison.md
   - Reference:
       - Problem files: reference/problem-file.md

@@ -38,7 +38,7 @@ def test_run_writes_model_curve_and_resumes(tmp_path):
         rows = list(csv.DictReader(stream))
     assert [int(r["episode"]) for r in rows] == [0, 1]
     model = load_model(model_path)
-    assert model.info["episodes"] == 2 and model.info["variant"] == "goal"
+    assert model.info["episodes"] == 2 and model.info["variant"] == "wander"
     cm = compute_costmap(generators.flat(length=0.4, width=0.4), model)
     assert np.all((cm.cost >= 0) & (cm.cost <= 1))
     more = LearnerConfig(episodes=3, families=("rubble", "stones"), episode=SHORT)
@@ -72,3 +72,35 @@ def test_bad_settings_are_refused():
         LearnerConfig(variant="sprint")
     with pytest.raises(ConfigError):
         LearnerConfig(episodes=0)
+
+
+def test_extracted_model_is_the_value_in_raw_features():
+    """The model file's cost on raw features equals σ(−(scale · θᵀ(φ − mean)/std + offset)),
+    the learner's own cost on standardised features."""
+    from scipy.special import expit
+
+    from hexopt.learning.model import FeatureSpec
+    from hexopt.learning.reinforcement.extraction import extract_model
+    from hexopt.learning.reinforcement.value_function import LinearValue
+
+    rng = np.random.default_rng(1)
+    n = 115
+    value = LinearValue(rng.normal(size=n + 2))
+    mean, std = rng.uniform(0.2, 0.9, n), rng.uniform(0.1, 0.4, n)
+    spec = FeatureSpec.templates("115", 1.0, 0.01)
+    model = extract_model(value, spec, (mean, std), 2.5, -0.3, "rl-test", {})
+    phi = rng.uniform(0, 1, (7, n))
+    expected = expit(-(2.5 * value.terrain_value((phi - mean) / std) - 0.3))
+    np.testing.assert_allclose(model.cost_from_inputs(phi), expected, rtol=1e-12)
+
+
+def test_cli_refuses_an_unknown_family_before_writing(tmp_path, capsys):
+    """`hexopt learn rl --terrains moon` exits non-zero with one hexopt error line and writes
+    no output folder."""
+    from hexopt.cli import main
+
+    out = tmp_path / "run"
+    assert main(["learn", "rl", "--terrains", "moon", "--out", str(out)]) != 0
+    err = capsys.readouterr().err
+    assert "hexopt: error" in err and "moon" in err and "Traceback" not in err
+    assert not out.exists()
