@@ -69,9 +69,9 @@ def test_wide_shallow_hole_does_not_trap_the_foot_but_a_narrow_deep_one_does():
     assert result.unsupported[0] < 1 < result.unsupported[1]
 
 
-# Known answers of the issue, on 21 x 21 patches (the default model's window) of exact
+# Known answers of the issue, on 31 x 31 patches (the default model's window) of exact
 # shapes sampled at 1 cm; the Snake Monster's foot (r = 2.54 cm) with the default 1 cm margin.
-_W = (np.arange(21) - 10) * RES
+_W = (np.arange(31) - 15) * RES
 WY, WX = np.meshgrid(_W, _W, indexing="ij")
 FOOT_DIAMETER = 2 * OracleConfig().foot_radius
 

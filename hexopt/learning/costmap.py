@@ -199,7 +199,7 @@ def compute_costmap(
     valid = patch_valid_mask(heightmap, spec)
     show = heightmap.ny * heightmap.nx >= PROGRESS_CELLS if progress is None else progress
     cost = np.full(heightmap.shape, INVALID_COST)
-    if isinstance(resolved, L1LogisticModel):
+    if isinstance(resolved, L1LogisticModel) and resolved.spec.kind == "templates":
         _linear_costs(resolved, heightmap, cost, show)
     else:
         _patch_costs(resolved, heightmap, valid, cost, show)

@@ -18,6 +18,13 @@ Protocol (every number comes from :func:`run_seed_tables` with one seed):
   Columns: template, incoming, total training and test accuracy; non-zero weights.
 - **Table 2.** Random forest (1000 trees, a third of the 121 raw heights per split, node size 5
   or 1) trained on the 51 or 115 templates, and on the templates plus 200 incoming patches.
+- **Table 1b (issue 10).** The robust features (:mod:`hexopt.features.robust`, the default
+  model's: heights clipped to ±3 cm, two scales, shape statistics) against the seed's, with the
+  same incoming draws and test cells but no templates (templates are 11 × 11 shapes; the robust
+  features read 31 × 31 patches). Those patches reach 15 cm from their cell, so near the DEM
+  border they repeat the edge heights, and their outer cells can reach into the other half's
+  strip: the labels never cross the halves, but the context of a test patch may overlap a
+  training patch's.
 - **Figure 9 (like the report's).** Cost maps of both DEMs by the oracle, the L1-LR and the
   forest trained on 115 templates + 200 incoming patches.
 """
@@ -60,6 +67,7 @@ class ExperimentConfig:
         forest_incoming: Incoming patches added to the templates in Table 2's second block.
         n_jobs: scikit-learn jobs (1 on a shared machine).
         figure: Also compute and draw Figure 9.
+        robust: Also run Table 1b (robust features vs the seed's).
 
     """
 
@@ -75,6 +83,7 @@ class ExperimentConfig:
     forest_incoming: int = 200
     n_jobs: int = 1
     figure: bool = True
+    robust: bool = True
 
     def __post_init__(self) -> None:
         if min(self.incoming, default=1) < 1 or self.forest_incoming < 0:
@@ -222,6 +231,51 @@ def table1(split: Split, config: ExperimentConfig) -> tuple[list[dict[str, Any]]
                 }
             )
     return rows, models
+
+
+def _wide(data: PatchSet, heightmaps: dict[str, Any], size: int) -> PatchSet:
+    """The same cells as ``data`` with ``size × size`` patches (edge-padded DEMs), same labels."""
+    from hexopt.features import PatchSpec, extract_patches
+    from hexopt.terrain.heightmap import HeightMap
+
+    k = (size - data.patches.shape[1]) // 2
+    patches = np.empty((len(data), size, size))
+    for name, hm in heightmaps.items():
+        rows = np.flatnonzero(data.sources == name)
+        padded = HeightMap(np.pad(hm.heights, k, mode="edge"), hm.resolution)
+        patches[rows] = extract_patches(padded, data.cells[rows] + k, PatchSpec(size=size))
+    return PatchSet(patches, data.labels, data.costs, data.sources, data.cells, data.resolution)
+
+
+def table1_robust(split: Split, config: ExperimentConfig) -> list[dict[str, Any]]:
+    """Table 1b: L1-LR on the seed's 115 features vs the robust features, incoming only."""
+    from hexopt.learning.model import FeatureSpec
+
+    size = FeatureSpec.robust("115", config.h, split.incoming.resolution).patch_size
+    wide_small = _wide(split.test_small, split.heightmaps, size)
+    wide_large = _wide(split.test_large, split.heightmaps, size)
+    rows = []
+    for features in ("templates", "robust"):
+        for n in config.incoming:
+            incoming = split.incoming.subset(np.arange(n))
+            check_split(incoming, [split.test_small, split.test_large], split.heightmaps)
+            wide = features == "robust"
+            train = _wide(incoming, split.heightmaps, size) if wide else incoming
+            tests = (wide_small, wide_large) if wide else (split.test_small, split.test_large)
+            model = train_l1_model(train, "115", config.h, config.lam, features=features)
+            rows.append(
+                {
+                    "features": f"{features} ({model.weights.size})",
+                    "incoming": n,
+                    "n_train": len(train),
+                    "train_acc": accuracy(model.predict(train.patches), train.labels),
+                    **_test_columns("test20", model.predict(tests[0].patches), tests[0]),
+                    **_test_columns("test_large", model.predict(tests[1].patches), tests[1]),
+                    "nonzero_weights": model.n_nonzero,
+                    "solver_status": model.info["status"],
+                }
+            )
+    return rows
 
 
 def table2(

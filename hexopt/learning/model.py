@@ -27,7 +27,7 @@ from hexopt.errors import ConfigError, ModelMismatchError
 from hexopt.learning.oracle import OracleConfig, evaluate_patches
 
 RESOLUTION_RTOL = 1e-6
-INPUT_KINDS = ("templates", "raw")
+INPUT_KINDS = ("templates", "robust", "raw")
 
 
 @dataclass(frozen=True)
@@ -35,13 +35,17 @@ class FeatureSpec:
     """How a model's inputs are made from a height map.
 
     Attributes:
-        kind: ``"templates"`` (template features) or ``"raw"`` (the ``size²`` patch heights).
-        patch_size: Patch side [cells].
+        kind: ``"templates"`` (the seed's template features), ``"robust"`` (template features of
+            clipped heights at two scales, :mod:`hexopt.features.robust`) or ``"raw"`` (the
+            ``size²`` patch heights).
+        patch_size: Patch side [cells] (robust: ``(bank size − 1) · stride + 1``).
         relative_to_centre: Patch heights are relative to the centre cell.
         resolution: Map resolution the model was trained on [m/cell].
         bank: Template bank name (``"115"``, ``"51"``); None for raw inputs.
         h: Kernel bandwidth [m⁻²]; None for raw inputs.
         bank_checksum: The bank's checksum (:meth:`TemplateBank.signature`) at training time.
+        clip: Robust features: heights clipped to ``±clip`` [m] about the centre.
+        stride: Robust features: cell step of the coarse scale.
 
     """
 
@@ -52,12 +56,16 @@ class FeatureSpec:
     bank: str | None = None
     h: float | None = None
     bank_checksum: float | None = None
+    clip: float | None = None
+    stride: int | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in INPUT_KINDS:
             raise ConfigError("kind", self.kind, f"input kind must be one of {INPUT_KINDS}")
-        if self.kind == "templates" and (self.bank is None or self.h is None):
+        if self.kind != "raw" and (self.bank is None or self.h is None):
             raise ConfigError("bank/h", (self.bank, self.h), "template features need a bank and h")
+        if self.kind == "robust" and (self.clip is None or self.stride is None):
+            raise ConfigError("clip/stride", (self.clip, self.stride), "robust features need both")
         if not (np.isfinite(self.resolution) and self.resolution > 0):
             raise ConfigError("resolution", self.resolution, "must be > 0 [m/cell]")
 
@@ -71,6 +79,36 @@ class FeatureSpec:
         bank = template_bank(bank_name, patch_size)
         checksum = float(bank.signature()["checksum"])  # type: ignore[arg-type]
         return cls("templates", patch_size, True, float(resolution), bank_name, float(h), checksum)
+
+    @classmethod
+    def robust(
+        cls,
+        bank_name: str,
+        h: float,
+        resolution: float,
+        clip: float | None = None,
+        stride: int | None = None,
+        bank_size: int = 11,
+    ) -> FeatureSpec:
+        """Return the spec of robust features (:mod:`hexopt.features.robust`) of a bank."""
+        from hexopt.features import template_bank
+        from hexopt.features.robust import DEFAULT_CLIP, DEFAULT_STRIDE, robust_patch_size
+
+        clip = DEFAULT_CLIP if clip is None else float(clip)
+        stride = DEFAULT_STRIDE if stride is None else int(stride)
+        bank = template_bank(bank_name, bank_size)
+        checksum = float(bank.signature()["checksum"])  # type: ignore[arg-type]
+        size = robust_patch_size(bank_size, stride)
+        return cls(
+            "robust", size, True, float(resolution), bank_name, float(h), checksum, clip, stride
+        )
+
+    @property
+    def bank_size(self) -> int:
+        """Side [cells] of the template bank's templates."""
+        if self.kind == "robust":
+            return (self.patch_size - 1) // int(self.stride or 1) + 1
+        return self.patch_size
 
     def patch_spec(self) -> Any:
         """Return the :class:`hexopt.features.PatchSpec` of this spec."""
@@ -89,7 +127,7 @@ class FeatureSpec:
 
         if self.bank is None:
             raise ConfigError("bank", None, "raw-height models have no template bank")
-        bank = template_bank(self.bank, self.patch_size)
+        bank = template_bank(self.bank, self.bank_size)
         checksum = float(bank.signature()["checksum"])  # type: ignore[arg-type]
         if self.bank_checksum is not None and not np.isclose(checksum, self.bank_checksum):
             raise ModelMismatchError(
@@ -133,6 +171,12 @@ class FeatureSpec:
         self.check_patches(patches)
         if self.kind == "raw":
             return patches.reshape(patches.shape[0], -1)
+        if self.kind == "robust":
+            from hexopt.features.robust import robust_features
+
+            bank = self.template_bank()
+            clip, stride = float(self.clip), int(self.stride)  # type: ignore[arg-type]
+            return robust_features(patches, bank, self.bandwidth, clip, stride, self.resolution)
         from hexopt.features import patch_features
 
         return patch_features(patches, self.template_bank(), self.bandwidth)
@@ -192,7 +236,7 @@ class L1LogisticModel(FootholdModel):
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", "l1_logistic")
         weights = np.asarray(self.weights, dtype=np.float64).ravel()
-        if self.spec.kind != "templates":
+        if self.spec.kind == "raw":
             raise ConfigError("spec.kind", self.spec.kind, "L1-LR works on template features")
         object.__setattr__(self, "weights", weights)
 
@@ -268,7 +312,20 @@ class OracleModel(FootholdModel):
         """Accept any resolution: the oracle adapts to it."""
 
 
-def oracle_model(resolution: float = 0.01, config: OracleConfig | None = None) -> OracleModel:
-    """Return the oracle as a :class:`FootholdModel` for maps of ``resolution`` [m/cell]."""
-    spec = FeatureSpec("raw", resolution=float(resolution))
+#: Reach [m] of the oracle's patch as a cost-map model: ±15 cm (31 × 31 at 1 cm), the default
+#: ``clearance_radius`` of its rim test.
+ORACLE_PATCH_REACH = 0.15
+
+
+def oracle_model(
+    resolution: float = 0.01, config: OracleConfig | None = None, patch_size: int | None = None
+) -> OracleModel:
+    """Return the oracle as a :class:`FootholdModel` for maps of ``resolution`` [m/cell].
+
+    The patch reaches :data:`ORACLE_PATCH_REACH` from its centre (at least 5 cells) unless
+    ``patch_size`` [cells, odd] is given.
+    """
+    if patch_size is None:
+        patch_size = 2 * max(5, int(round(ORACLE_PATCH_REACH / resolution))) + 1
+    spec = FeatureSpec("raw", patch_size=int(patch_size), resolution=float(resolution))
     return OracleModel("oracle", spec, {}, config or OracleConfig())

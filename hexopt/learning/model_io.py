@@ -92,7 +92,7 @@ def _spec(path: Path, data: dict[str, Any]) -> FeatureSpec:
         spec = FeatureSpec(**data["spec"])
     except (KeyError, TypeError) as exc:
         raise InputFileError(path, f"model file has no valid 'spec': {exc}") from exc
-    if spec.kind == "templates":
+    if spec.kind != "raw":
         try:
             spec.template_bank()
         except ModelMismatchError as exc:
@@ -120,10 +120,14 @@ def load_model(path: str | Path) -> FootholdModel:
             raise InputFileError(source, f"unknown model kind {data.get('kind')!r} in .json")
         spec = _spec(source, data)
         weights = np.asarray(data["weights"], dtype=np.float64)
-        if spec.bank is not None and weights.size != len(spec.template_bank()):
+        from hexopt.features.robust import N_STATISTICS
+
+        n_bank = len(spec.template_bank()) if spec.bank is not None else weights.size
+        expected = 2 * n_bank + N_STATISTICS if spec.kind == "robust" else n_bank
+        if weights.size != expected:
             raise ModelMismatchError(
-                f"{source}: {weights.size} weights for the {spec.bank!r} bank of "
-                f"{len(spec.template_bank())} templates"
+                f"{source}: {weights.size} weights for {spec.kind} features of the "
+                f"{spec.bank!r} bank of {len(spec.template_bank())} templates"
             )
         return L1LogisticModel(
             data["name"],

@@ -39,8 +39,9 @@ dimensionless with 1 at the good/bad boundary:
    floor of a hole or trench is walled in on two opposite sides, so the risk is the largest
    intrusion found in both of two opposite sectors, per ``rim_tolerance``. A wall on one side
    only (the foot of a stair riser) leaves the leg a way in and does not count. The rule sees
-   as far as the patch reaches: 21 × 21 patches at 1 cm (the default model's) see trench
-   floors up to 16 cm wide, 11 × 11 ones only up to about 8 cm.
+   as far as the patch reaches: 31 × 31 patches at 1 cm (the default model's) see walls up to
+   15 cm away (trenches up to 30 cm wide, the pit of a missing stone), 11 × 11 ones only up
+   to 5 cm (trenches up to about 10 cm).
 
 The risk is ``R = max(slip, unsupported, rim)``; the label is bad (−1) iff ``R > 1``; the
 continuous cost is ``R² / (1 + R²)`` in [0, 1), which is 0.5 exactly at the boundary, so
@@ -91,9 +92,9 @@ class OracleConfig:
     placement_error: float = 0.01
     contact_tolerance: float = 0.001
     support_depth: float = 0.01
-    shank_angle: float = 0.7
+    shank_angle: float = 0.87
     rim_tolerance: float = 0.01
-    clearance_radius: float = 0.10
+    clearance_radius: float = 0.15
     oversample: int = 3
 
     def __post_init__(self) -> None:
@@ -219,10 +220,16 @@ def _upsample_matrix(size: int, factor: int) -> NDArray[np.float64]:
     return matrix
 
 
+def _contact_side(size: int, resolution: float, config: OracleConfig) -> int:
+    """Side [cells] of the centre crop holding every point the foot can touch."""
+    reach = int(np.ceil((config.foot_radius + config.placement_error) / resolution)) + 1
+    return min(size, 2 * reach + 1)
+
+
 @lru_cache(maxsize=16)
 def _geometry(size: int, resolution: float, config: OracleConfig) -> _Geometry:
     factor = int(config.oversample)
-    upsample = _upsample_matrix(size, factor)
+    upsample = _upsample_matrix(_contact_side(size, resolution, config), factor)
     m = upsample.shape[0]
     step = resolution / factor
     coords = (np.arange(m) - (m - 1) / 2) * step
@@ -299,8 +306,10 @@ def _rest(
 def _risk_chunk(
     patches: np.ndarray, geo: _Geometry, config: OracleConfig
 ) -> tuple[np.ndarray, ...]:
-    n = patches.shape[0]
-    up = (geo.upsample @ patches @ geo.upsample.T).reshape(n, -1)
+    n, size = patches.shape[0], patches.shape[1]
+    side, c = geo.upsample.shape[1], size // 2
+    crop = patches[:, c - side // 2 : c + side // 2 + 1, c - side // 2 : c + side // 2 + 1]
+    up = (geo.upsample @ crop @ geo.upsample.T).reshape(n, -1)
     r = config.foot_radius
     beta = np.arctan(config.lateral_load_ratio)
     slip, drop = np.zeros(n), np.full(n, -np.inf)

@@ -21,6 +21,7 @@ from hexopt.learning.experiments import (
     config_dict,
     make_split,
     table1,
+    table1_robust,
     table2,
 )
 
@@ -31,6 +32,14 @@ TABLE1_COLUMNS = (
     ("template_acc", "template acc."),
     ("incoming_acc", "incoming acc."),
     ("train_acc", "total training acc."),
+    ("test20", "test acc. (20)"),
+    ("test_large", "test acc. (large)"),
+    ("nonzero_weights", "non-zero w"),
+)
+TABLE1B_COLUMNS = (
+    ("features", "features"),
+    ("incoming", "incoming"),
+    ("train_acc", "training acc."),
     ("test20", "test acc. (20)"),
     ("test_large", "test acc. (large)"),
     ("nonzero_weights", "non-zero w"),
@@ -230,6 +239,7 @@ def run_seed_tables(
     split = make_split(config)
     rows1, l1_models = table1(split, config)
     rows2, forests = table2(split, config, progress)
+    rows1b = table1_robust(split, config) if config.robust else []
     base = baselines(split)
     figure_models = [oracle_model()] if config.figure else []
     bank = config.banks[-1]
@@ -263,10 +273,19 @@ def run_seed_tables(
     write_text_atomic(folder / "table1.csv", csv_table(rows1))
     write_text_atomic(folder / "table2.md", md2)
     write_text_atomic(folder / "table2.csv", csv_table(rows2))
+    md1b = ""
+    if rows1b:
+        md1b = (
+            "\n## Table 1b: seed features vs robust features (L1-LR, incoming patches only)\n\n"
+            + markdown_table(rows1b, TABLE1B_COLUMNS)
+        )
+        write_text_atomic(folder / "table1b.md", md1b)
+        write_text_atomic(folder / "table1b.csv", csv_table(rows1b))
+        files += ["table1b.md", "table1b.csv"]
     tables = (
         "# Seed tables\n\n## Table 1: L1-LR (h = "
-        f"{config.h:g}, λ = {config.lam:g})\n\n{md1}\n## Table 2: random forest\n\n{md2}{notes}"
-        f"{observations(rows1, rows2, base)}"
+        f"{config.h:g}, λ = {config.lam:g})\n\n{md1}{md1b}\n## Table 2: random forest\n\n"
+        f"{md2}{notes}{observations(rows1, rows2, base)}"
     )
     if variation:
         md_seeds = seeds_markdown(variation)
@@ -282,6 +301,7 @@ def run_seed_tables(
         "config": config_dict(config),
         "baselines": base,
         "table1": rows1,
+        "table1_robust": rows1b,
         "table2": rows2,
         "seed_variation": variation,
         "seconds": seconds,

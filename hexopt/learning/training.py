@@ -1,14 +1,25 @@
 """Train foothold models on patch sets, and the recipe of the shipped default model.
 
-The default model (``hexopt/learning/models/default.json``) is an L1-LR on the 115 template
-features (``h = 50`` m⁻², ``λ = 0.05``) trained on oracle labels of: the 115 templates, 600
-patches from each real DEM (jacksboro, topobathy) and 300 from each of the rubble, steps,
-stepping-stones, gap, slope and fractal generators (seed 0, 0.01 m/cell), so that it has seen
-the terrain kinds the planner meets. Rebuild it with ``hexopt experiments default-model``.
+The default model (``hexopt/learning/models/default.json``) is an L1-LR (``λ = 0.05``, cvxpy)
+on the **robust** features of 31 × 31 patches (:mod:`hexopt.features.robust`: the 115
+templates at ``h = 50`` m⁻² on heights clipped to ±3 cm at 1 cm and 3 cm per cell, plus 9
+shape statistics), trained on oracle labels (:mod:`hexopt.learning.oracle`, Snake Monster's
+foot) of:
+
+- 600 patches from each real DEM (jacksboro, topobathy, 0.01 m/cell);
+- :data:`PATCHES_PER_MAP` patches from each of the training maps of every terrain family
+  (:mod:`hexopt.terrain.families`): seeds ``0 … n − 1`` with ``n`` from
+  :data:`FAMILY_MAPS` (the seeds from :data:`HELD_OUT_SEED` on are never trained on).
+
+``hexopt experiments default-model`` rebuilds it (seeded: the same file every time);
+``leave_out`` trains the same recipe without some families, to measure generalisation to a
+family never seen. The seed's variant (the 115 template features of 11 × 11 patches) stays
+available: ``train_l1_model(..., features="templates")`` and :data:`SEED_RECIPE`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -22,7 +33,24 @@ from hexopt.progress import progress_bar
 DEFAULT_BANK = "115"
 DEFAULT_H = 50.0
 DEFAULT_LAM = 0.05
-DEFAULT_RECIPE: dict[str, int] = {
+DEFAULT_FEATURES = "robust"
+FEATURE_KINDS = ("robust", "templates")
+#: Training maps per terrain family (seeds 0 … n − 1).
+FAMILY_MAPS: dict[str, int] = {
+    "stones": 10,
+    "trench": 8,
+    "stairs": 5,
+    "rubble": 5,
+    "slope": 4,
+    "blocks": 5,
+    "dem": 4,
+}
+PATCHES_PER_MAP = 250
+DEM_PATCHES: dict[str, int] = {"jacksboro": 600, "topobathy": 600}
+#: Family maps with seeds from here on are held out of every training set.
+HELD_OUT_SEED = 1000
+#: The seed model's recipe (115 templates + generator patches, 11 × 11), for comparisons.
+SEED_RECIPE: dict[str, int] = {
     "jacksboro": 600,
     "topobathy": 600,
     "rubble": 300,
@@ -39,6 +67,31 @@ def accuracy(predicted: np.ndarray, labels: np.ndarray) -> float:
     return float(np.mean(np.asarray(predicted) == np.asarray(labels))) if len(labels) else np.nan
 
 
+def feature_spec(
+    features: str, bank_name: str, h: float, resolution: float, patch_size: int
+) -> FeatureSpec:
+    """The spec of ``features`` (``"robust"`` or ``"templates"``) for patches of ``patch_size``.
+
+    Raises:
+        ConfigError: unknown kind, or a patch size that does not fit the robust features.
+
+    """
+    from hexopt.errors import ConfigError
+
+    if features == "templates":
+        return FeatureSpec.templates(bank_name, h, resolution, patch_size)
+    if features != "robust":
+        raise ConfigError("features", features, f"must be one of {FEATURE_KINDS}")
+    spec = FeatureSpec.robust(bank_name, h, resolution)
+    if spec.patch_size != patch_size:
+        raise ConfigError(
+            "patch size",
+            patch_size,
+            f"robust features read {spec.patch_size} × {spec.patch_size} patches",
+        )
+    return spec
+
+
 def train_l1_model(
     train: PatchSet,
     bank_name: str = DEFAULT_BANK,
@@ -46,29 +99,31 @@ def train_l1_model(
     lam: float = DEFAULT_LAM,
     name: str | None = None,
     info: dict[str, Any] | None = None,
+    features: str = "templates",
 ) -> L1LogisticModel:
-    """Fit L1-LR on the template features of ``train``'s patches.
+    """Fit L1-LR on the ``features`` (``"templates"`` or ``"robust"``) of ``train``'s patches.
 
     Raises:
-        ConfigError: one class only, or invalid λ / h.
+        ConfigError: one class only, invalid λ / h, or patches unfit for the features.
         NotConvergedError: the solver failed.
 
     """
-    spec = FeatureSpec.templates(bank_name, h, train.resolution, train.patches.shape[1])
-    features = spec.features_of(train.patches)
-    fit = fit_l1_logistic(features, train.labels, lam)
+    spec = feature_spec(features, bank_name, h, train.resolution, train.patches.shape[1])
+    inputs = spec.features_of(train.patches)
+    fit = fit_l1_logistic(inputs, train.labels, lam)
     model_info = {
         "n_train": len(train),
         "n_bad": int(np.sum(train.labels == -1)),
-        "sources": sorted({str(s) for s in train.sources}),
+        "sources": sorted({str(s).split(":")[0] for s in train.sources}),
         "objective": fit.objective,
         "status": fit.status,
         "n_nonzero": fit.n_nonzero,
-        "train_accuracy": accuracy(fit.predict(features), train.labels),
+        "train_accuracy": accuracy(fit.predict(inputs), train.labels),
         **(info or {}),
     }
+    prefix = "l1lr" if features == "templates" else f"l1lr-{features}"
     return L1LogisticModel(
-        name or f"l1lr-{bank_name}-h{h:g}-lam{lam:g}",
+        name or f"{prefix}-{bank_name}-h{h:g}-lam{lam:g}",
         spec,
         model_info,
         fit.weights,
@@ -77,20 +132,15 @@ def train_l1_model(
     )
 
 
-def default_training_set(
-    seed: int = 0,
-    recipe: dict[str, int] | None = None,
-    config: OracleConfig | None = None,
-    progress: bool = True,
+def seed_training_set(
+    seed: int = 0, config: OracleConfig | None = None, progress: bool = True
 ) -> PatchSet:
-    """Return the oracle-labelled training set of the default model (see the module doc)."""
+    """The seed model's training set: the 115 templates + :data:`SEED_RECIPE` patches (11²)."""
     from hexopt.terrain import make_terrain, terrain_parameters
 
     rng = np.random.default_rng(seed)
     data = template_patches(DEFAULT_BANK, 0.01, config)
-    for terrain, n in progress_bar(
-        (recipe or DEFAULT_RECIPE).items(), desc="sampling", disable=not progress
-    ):
+    for terrain, n in progress_bar(SEED_RECIPE.items(), desc="sampling", disable=not progress):
         seeded = "seed" in terrain_parameters(terrain)
         heightmap = make_terrain(terrain, seed=seed) if seeded else make_terrain(terrain)
         cells = sample_cells(heightmap, n, rng)
@@ -98,8 +148,59 @@ def default_training_set(
     return data
 
 
-def build_default_model(seed: int = 0, progress: bool = True) -> L1LogisticModel:
-    """Train the shipped default model by :data:`DEFAULT_RECIPE`."""
-    train = default_training_set(seed, progress=progress)
-    info = {"recipe": DEFAULT_RECIPE, "seed": seed, "labels": "oracle (OracleConfig defaults)"}
-    return train_l1_model(train, name="default-l1lr-115-h50", info=info)
+def default_training_set(
+    seed: int = 0,
+    config: OracleConfig | None = None,
+    progress: bool = True,
+    leave_out: Sequence[str] = (),
+) -> PatchSet:
+    """Return the oracle-labelled training set of the default model (see the module doc).
+
+    Raises:
+        ConfigError: ``leave_out`` names an unknown family.
+
+    """
+    from hexopt.errors import ConfigError
+    from hexopt.learning.family_data import family_patches
+    from hexopt.terrain import make_terrain
+    from hexopt.terrain.families import make_family
+
+    unknown = sorted(set(leave_out) - set(FAMILY_MAPS))
+    if unknown:
+        raise ConfigError("leave_out", unknown, f"families are {', '.join(FAMILY_MAPS)}")
+    size = FeatureSpec.robust(DEFAULT_BANK, DEFAULT_H, 0.01).patch_size
+    rng = np.random.default_rng(seed)
+    parts = []
+    for name, n in DEM_PATCHES.items():
+        heightmap = make_terrain(name)
+        parts.append(
+            terrain_patches(heightmap, sample_cells(heightmap, n, rng, size), name, size, config)
+        )
+    maps = [(f, s) for f, n in FAMILY_MAPS.items() if f not in leave_out for s in range(n)]
+    for family, map_seed in progress_bar(maps, desc="family maps", disable=not progress):
+        terrain = make_family(family, map_seed)
+        parts.append(family_patches(terrain, PATCHES_PER_MAP, rng, size, config))
+    data = parts[0]
+    for part in parts[1:]:
+        data = data + part
+    return data
+
+
+def build_default_model(
+    seed: int = 0, progress: bool = True, leave_out: Sequence[str] = ()
+) -> L1LogisticModel:
+    """Train the shipped default model by the module doc's recipe (``leave_out``: families)."""
+    train = default_training_set(seed, progress=progress, leave_out=leave_out)
+    info = {
+        "recipe": {
+            "features": DEFAULT_FEATURES,
+            "dem_patches": DEM_PATCHES,
+            "family_maps": {f: n for f, n in FAMILY_MAPS.items() if f not in leave_out},
+            "patches_per_map": PATCHES_PER_MAP,
+        },
+        "seed": seed,
+        "left_out": sorted(leave_out),
+        "labels": "oracle (OracleConfig defaults)",
+    }
+    name = "default-l1lr-robust-115-h50" + "".join(f"-no-{f}" for f in sorted(leave_out))
+    return train_l1_model(train, name=name, info=info, features=DEFAULT_FEATURES)

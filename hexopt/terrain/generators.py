@@ -140,13 +140,14 @@ def stepping_stones(
     *, length: float = 3.0, width: float = 1.2, resolution: float = 0.01, origin: Origin = None,
     stone_size: float = 0.1, spacing: float = 0.15, depth: float = 0.2, jitter: float = 0.02,
     height_variation: float = 0.0, seed: int = 0, flat_start: float = DEFAULT_FLAT_START,
+    missing: float = 0.0,
 ) -> HeightMap:  # fmt: skip
     """Make square stones of side ``stone_size`` [m] on a ``spacing`` [m] lattice, gaps between.
 
     Stone centres sit on the lattice ``(i·spacing, j·spacing)`` shifted by a uniform random
     offset in ``±jitter`` [m]; stone tops are at z = 0 plus a uniform ``±height_variation`` [m].
-    Between stones the ground is at ``−depth``; the start square ``|x|, |y| ≤ flat_start`` is a
-    solid platform at z = 0.
+    Each stone is left out with probability ``missing`` ∈ [0, 1). Between stones the ground is
+    at ``−depth``; the start square ``|x|, |y| ≤ flat_start`` is a solid platform at z = 0.
     """
     grid = make_grid(length, width, resolution, origin)
     size, spacing = check_positive("stone_size", stone_size), check_positive("spacing", spacing)
@@ -155,6 +156,9 @@ def stepping_stones(
     flat_start, seed = check_non_negative("flat_start", flat_start), check_count("seed", seed)
     if size > spacing:
         raise ConfigError("stone_size", size, f"is larger than spacing={spacing}", hint="no gaps")
+    missing = check_non_negative("missing", missing)
+    if missing >= 1.0:
+        raise ConfigError("missing", missing, "must be in [0, 1)", hint="a fraction of stones")
     X, Y = grid.mesh()
     heights = np.full(X.shape, -depth)
     rng = np.random.default_rng(seed)
@@ -163,6 +167,8 @@ def stepping_stones(
         for j in range(int(np.floor(y0 / spacing)) - 1, int(np.ceil(y1 / spacing)) + 2):
             cx, cy = (np.array([i, j]) * spacing + rng.uniform(-jitter, jitter, 2)).tolist()
             top = rng.uniform(-variation, variation) if variation > 0.0 else 0.0
+            if missing > 0.0 and rng.uniform() < missing:
+                continue
             rows, cols = _window(grid, cx, cy, size / 2.0)
             wx, wy = X[rows, cols], Y[rows, cols]
             on = (np.abs(wx - cx) <= size / 2.0) & (np.abs(wy - cy) <= size / 2.0)
@@ -170,6 +176,8 @@ def stepping_stones(
     heights = flatten_start(X, Y, heights, flat_start)
     params: Params = {"stone_size": size, "spacing": spacing, "depth": depth, "jitter": jitter}
     params |= {"height_variation": variation, "seed": seed, "flat_start": flat_start}
+    if missing > 0.0:
+        params["missing"] = missing
     return _map(grid, heights, "stepping_stones", params)
 
 
