@@ -22,15 +22,29 @@ def test_default_costmap_is_on_the_terrain_grid_and_in_range(dem):
     assert np.all((cm.cost >= 0) & (cm.cost <= 1))
     assert np.all(cm.cost[~cm.valid] == 1.0)
     assert cm.model_name == load_default_model().name
-    # Invalid exactly within half a patch (5 cells) of the edge.
-    assert not cm.valid[:5].any() and not cm.valid[:, -5:].any() and cm.valid[5:-5, 5:-5].all()
+    # Invalid exactly within half a patch (15 cells for the robust features) of the edge.
+    k = load_default_model().spec.patch_size // 2
+    assert not cm.valid[:k].any() and not cm.valid[:, -k:].any() and cm.valid[k:-k, k:-k].all()
 
 
-def test_linear_costmap_equals_the_model_on_extracted_patches(dem):
-    """The banded feature-map path gives the same costs as the model on single patches."""
+def test_default_costmap_equals_the_model_on_extracted_patches(dem):
+    """The cost map of the default (robust) model is the model's cost of each cell's patch."""
     from hexopt.features import extract_patches
 
     model = load_default_model()
+    cm = compute_costmap(dem, model)
+    cells = np.array([[15, 15], [50, 50], [84, 84], [20, 70]])
+    direct = model.cost(extract_patches(dem, cells, model.spec.patch_spec()))
+    np.testing.assert_allclose(cm.cost[cells[:, 0], cells[:, 1]], direct, atol=1e-9)
+
+
+def test_linear_costmap_equals_the_model_on_extracted_patches(dem):
+    """For the seed's template features, the banded feature-map path equals single patches."""
+    from hexopt.features import extract_patches
+    from hexopt.learning.datasets import template_patches
+    from hexopt.learning.training import train_l1_model
+
+    model = train_l1_model(template_patches("115"), features="templates")
     cm = compute_costmap(dem, model)
     cells = np.array([[5, 5], [50, 50], [94, 94], [20, 70]])
     direct = model.cost(extract_patches(dem, cells, model.spec.patch_spec()))
@@ -39,12 +53,13 @@ def test_linear_costmap_equals_the_model_on_extracted_patches(dem):
 
 def test_oracle_costmap_equals_the_oracle_on_patches():
     """model='oracle' puts the oracle's cost of each cell's patch on that cell."""
-    hm = make_terrain("rubble", length=0.4, width=0.3)
+    hm = make_terrain("rubble", length=0.6, width=0.5, n_rocks=10)
     cm = compute_costmap(hm, "oracle")
-    from hexopt.features import extract_patches
+    from hexopt.features import PatchSpec, extract_patches
 
     cells = np.argwhere(cm.valid)[::37]
-    expected = evaluate_patches(extract_patches(hm, cells), hm.resolution).cost
+    patches = extract_patches(hm, cells, PatchSpec(size=31))
+    expected = evaluate_patches(patches, hm.resolution).cost
     np.testing.assert_allclose(cm.cost[cells[:, 0], cells[:, 1]], expected, rtol=1e-12)
     assert cm.model_name == "oracle"
 

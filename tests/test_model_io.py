@@ -81,11 +81,12 @@ def test_bad_model_files_are_clear_errors(tmp_path):
 
 
 def test_shipped_default_model_is_small_and_valid():
-    """The default model is an L1-LR on the 115 templates at 0.01 m/cell, with sparse weights."""
+    """The default model is an L1-LR on the robust 115-template features at 0.01 m/cell."""
     model = load_default_model()
-    assert model.spec == FeatureSpec.templates("115", 50.0, 0.01)
-    assert model.weights.size == 115 and 0 < model.n_nonzero < 115
-    assert model.info["train_accuracy"] > 0.8
+    assert model.spec == FeatureSpec.robust("115", 50.0, 0.01)
+    assert model.weights.size == 2 * 115 + 9 and 0 < model.n_nonzero < model.weights.size
+    assert model.info["train_accuracy"] > 0.9
+    assert "trench" in model.info["sources"] and "jacksboro" in model.info["sources"]
 
 
 def test_train_command_from_a_label_file_gives_a_usable_model(tmp_path):

@@ -227,6 +227,7 @@ def sklearn_l1_logistic(
         tol=tol,
         max_iter=max_iter,
         intercept_scaling=intercept_scaling,
+        random_state=0,  # liblinear shuffles its coordinates: seeded, the fit is reproducible
     )
     start = time.perf_counter()
     with warnings.catch_warnings():

@@ -1,10 +1,11 @@
 """Train foothold models on patch sets, and the recipe of the shipped default model.
 
-The default model (``hexopt/learning/models/default.json``) is an L1-LR (``λ = 0.05``, cvxpy)
-on the **robust** features of 31 × 31 patches (:mod:`hexopt.features.robust`: the 115
-templates at ``h = 50`` m⁻² on heights clipped to ±3 cm at 1 cm and 3 cm per cell, plus 9
-shape statistics), trained on oracle labels (:mod:`hexopt.learning.oracle`, Snake Monster's
-foot) of:
+The default model (``hexopt/learning/models/default.json``) is an L1-LR (``λ = 1``, solved
+by liblinear; the cvxpy solution of the same objective agrees to 0.2 % but takes minutes on
+this many patches) on the **robust** features of 31 × 31 patches
+(:mod:`hexopt.features.robust`: the 115 templates at ``h = 50`` m⁻² on heights clipped to
+±3 cm at 1 cm and 3 cm per cell, plus 9 shape statistics), trained on oracle labels
+(:mod:`hexopt.learning.oracle`, Snake Monster's foot) of:
 
 - 600 patches from each real DEM (jacksboro, topobathy, 0.01 m/cell);
 - :data:`PATCHES_PER_MAP` patches from each of the training maps of every terrain family
@@ -25,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from hexopt.learning.datasets import PatchSet, sample_cells, template_patches, terrain_patches
-from hexopt.learning.l1_logistic import fit_l1_logistic
+from hexopt.learning.l1_logistic import fit_l1_logistic, sklearn_l1_logistic
 from hexopt.learning.model import FeatureSpec, L1LogisticModel
 from hexopt.learning.oracle import OracleConfig
 from hexopt.progress import progress_bar
@@ -33,6 +34,9 @@ from hexopt.progress import progress_bar
 DEFAULT_BANK = "115"
 DEFAULT_H = 50.0
 DEFAULT_LAM = 0.05
+#: λ of the default (robust) model: its shape statistics separate the data nearly, so a weak
+#: penalty lets the weights grow without bound (and the interior-point solver fail).
+DEFAULT_ROBUST_LAM = 1.0
 DEFAULT_FEATURES = "robust"
 FEATURE_KINDS = ("robust", "templates")
 #: Training maps per terrain family (seeds 0 … n − 1).
@@ -100,8 +104,13 @@ def train_l1_model(
     name: str | None = None,
     info: dict[str, Any] | None = None,
     features: str = "templates",
+    solver: str = "CLARABEL",
 ) -> L1LogisticModel:
     """Fit L1-LR on the ``features`` (``"templates"`` or ``"robust"``) of ``train``'s patches.
+
+    ``solver`` is a cvxpy solver (``"CLARABEL"``), or ``"liblinear"`` for scikit-learn's
+    solution of the same objective (:func:`~hexopt.learning.l1_logistic.sklearn_l1_logistic`,
+    much faster on ten thousand patches).
 
     Raises:
         ConfigError: one class only, invalid λ / h, or patches unfit for the features.
@@ -110,8 +119,12 @@ def train_l1_model(
     """
     spec = feature_spec(features, bank_name, h, train.resolution, train.patches.shape[1])
     inputs = spec.features_of(train.patches)
-    fit = fit_l1_logistic(inputs, train.labels, lam)
+    if solver == "liblinear":
+        fit = sklearn_l1_logistic(inputs, train.labels, lam, tol=1e-4)
+    else:
+        fit = fit_l1_logistic(inputs, train.labels, lam, solver)
     model_info = {
+        "solver": fit.solver,
         "n_train": len(train),
         "n_bad": int(np.sum(train.labels == -1)),
         "sources": sorted({str(s).split(":")[0] for s in train.sources}),
@@ -187,7 +200,10 @@ def default_training_set(
 
 
 def build_default_model(
-    seed: int = 0, progress: bool = True, leave_out: Sequence[str] = ()
+    seed: int = 0,
+    progress: bool = True,
+    leave_out: Sequence[str] = (),
+    solver: str = "liblinear",
 ) -> L1LogisticModel:
     """Train the shipped default model by the module doc's recipe (``leave_out``: families)."""
     train = default_training_set(seed, progress=progress, leave_out=leave_out)
@@ -203,4 +219,11 @@ def build_default_model(
         "labels": "oracle (OracleConfig defaults)",
     }
     name = "default-l1lr-robust-115-h50" + "".join(f"-no-{f}" for f in sorted(leave_out))
-    return train_l1_model(train, name=name, info=info, features=DEFAULT_FEATURES)
+    return train_l1_model(
+        train,
+        lam=DEFAULT_ROBUST_LAM,
+        name=name,
+        info=info,
+        features=DEFAULT_FEATURES,
+        solver=solver,
+    )

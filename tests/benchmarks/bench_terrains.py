@@ -5,7 +5,7 @@ every seed (``--first-seed`` on, held out of the default model's training), the 
 draws a 2.3 m × 1.2 m map at 1 cm, computes the cost map of ``--model`` and scores it against
 the family's truth (:func:`hexopt.learning.family_data.costmap_accuracy`: safe cells accepted,
 cost < 0.5; hole cells rejected, cost ≥ 0.5; DEM crops against the oracle), then runs the
-footstep search from (0, 0) to x = 1.2 m (±0.1 m) with the default planner options (or
+footstep search from (0, 0) to x = 1.4 m (±0.1 m) with the default planner options (or
 ``--stride``). Reported per level: the accuracies pooled over the seeds' cells, the share of
 seeds whose search reached the goal, and the median cost-map and search wall times (the machine
 may be shared: compare times within one run). ``--markdown PATH`` also writes the table.
@@ -47,7 +47,7 @@ LEVELS: dict[str, tuple[str, dict[str, Any]]] = {
     "DEM crops (vs oracle)": ("dem", {}),
 }
 QUICK = ("stones 9 cm, 20 % missing", "trench 12 cm", "stairs, 4 cm risers", "slope 10°")
-GOAL_X = 1.2
+GOAL_X = 1.4
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
