@@ -133,3 +133,57 @@ def robust_features(
     coarse = clipped[:, :: int(stride), :: int(stride)]
     kernels = [patch_features(fine, bank, h), patch_features(coarse, bank, h)]
     return np.hstack([*kernels, shape_statistics(array, resolution)])
+
+
+def robust_feature_map(
+    heights: NDArray[np.float64],
+    bank: TemplateBank,
+    h: float,
+    clip: float = DEFAULT_CLIP,
+    stride: int = DEFAULT_STRIDE,
+    resolution: float = 0.01,
+) -> NDArray[np.float64]:
+    """Robust features ``[ny, nx, 2 n + 9]`` of every cell of a height map ``[ny, nx]`` [m].
+
+    The same numbers as :func:`robust_features` on each cell's patch, computed from shifted
+    copies of the map (edge-padded) without cutting ``P × P`` patches, so memory stays at a few
+    copies of the map. Cells within ``P // 2`` of the edge see the padding: callers mark them
+    invalid.
+    """
+    side = robust_patch_size(bank.size, stride)
+    half, k = side // 2, bank.size // 2
+    ny, nx = heights.shape
+    padded = np.pad(np.asarray(heights, dtype=np.float64), half, mode="edge")
+
+    def relative(dy: int, dx: int, limit: float) -> NDArray[np.float64]:
+        shifted = padded[half + dy : half + dy + ny, half + dx : half + dx + nx]
+        return np.clip(shifted - heights, -limit, limit)
+
+    offsets = [(r - k, c - k) for r in range(bank.size) for c in range(bank.size)]
+    kernels = []
+    for scale in (1, int(stride)):
+        rows = np.empty((ny * nx, len(offsets)))
+        for j, (dy, dx) in enumerate(offsets):
+            rows[:, j] = relative(dy * scale, dx * scale, float(clip)).ravel()
+        kernels.append(patch_features(rows, bank, h))
+    near, bands = _statistic_cells(side, float(resolution))
+    low = np.full((ny, nx), np.inf)
+    high = np.full((ny, nx), -np.inf)
+    for index in near:
+        value = relative(int(index // side) - half, int(index % side) - half, STAT_CLIP)
+        np.minimum(low, value, out=low)
+        np.maximum(high, value, out=high)
+    walled = []
+    for sectors in bands:
+        highest = np.full((8, ny, nx), -1.0)
+        for s, cells in enumerate(sectors):
+            if cells.size:
+                highest[s] = -np.inf
+            for index in cells:
+                value = relative(int(index // side) - half, int(index % side) - half, STAT_CLIP)
+                np.maximum(highest[s], value, out=highest[s])
+        walled.append(np.minimum(highest[:4], highest[4:]) / STAT_SCALE)  # [4, ny, nx]
+    statistics = [low / STAT_SCALE, high / STAT_SCALE, *walled[-1]]
+    statistics += [w.max(axis=0) for w in walled]
+    stats = np.stack([s.ravel() for s in statistics], axis=1)
+    return np.hstack([*kernels, stats]).reshape(ny, nx, -1)

@@ -143,6 +143,25 @@ def _linear_costs(
         out[rows] = model.cost_from_inputs(block.astype(np.float64))
 
 
+def _robust_costs(model: L1LogisticModel, heightmap: HeightMap, out: NDArray) -> None:
+    """Costs of a robust-feature L1-LR, from feature maps of bands of rows (with a halo)."""
+    from hexopt.features.robust import robust_feature_map
+
+    spec = model.spec
+    bank, half = spec.template_bank(), spec.patch_size // 2
+    heights, (ny, nx) = heightmap.heights, heightmap.shape
+    rows = max(1, 100_000 // nx)
+    for r0 in range(0, ny, rows):
+        r1 = min(ny, r0 + rows)
+        lo, hi = max(0, r0 - half), min(ny, r1 + half)
+        features = robust_feature_map(
+            heights[lo:hi], bank, spec.bandwidth, float(spec.clip), int(spec.stride),  # type: ignore[arg-type]
+            heightmap.resolution,
+        )  # fmt: skip
+        block = features[r0 - lo : r0 - lo + (r1 - r0)]
+        out[r0:r1] = model.cost_from_inputs(block.reshape(-1, block.shape[-1])).reshape(r1 - r0, nx)
+
+
 def _patch_costs(
     model: FootholdModel, heightmap: HeightMap, valid: NDArray, out: NDArray, progress: bool
 ) -> None:
@@ -201,6 +220,8 @@ def compute_costmap(
     cost = np.full(heightmap.shape, INVALID_COST)
     if isinstance(resolved, L1LogisticModel) and resolved.spec.kind == "templates":
         _linear_costs(resolved, heightmap, cost, show)
+    elif isinstance(resolved, L1LogisticModel) and resolved.spec.kind == "robust":
+        _robust_costs(resolved, heightmap, cost)
     else:
         _patch_costs(resolved, heightmap, valid, cost, show)
     cost[~valid] = INVALID_COST
