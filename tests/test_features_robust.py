@@ -55,3 +55,19 @@ def test_wrong_patch_size_and_bad_settings_are_config_errors():
         robust_features(np.zeros((1, SIDE, SIDE)), BANK, 50.0, clip=0.0)
     with pytest.raises(ConfigError, match="stride"):
         robust_features(np.zeros((1, SIDE, SIDE)), BANK, 50.0, stride=0)
+
+
+def test_feature_map_equals_the_features_of_each_cells_patch():
+    """robust_feature_map gives, at every interior cell, robust_features of its 31 × 31 patch."""
+    from hexopt.features import PatchSpec, extract_patches
+    from hexopt.features.robust import robust_feature_map
+    from hexopt.terrain import make_terrain
+
+    hm = make_terrain("stepping_stones", length=0.5, width=0.4, stone_size=0.09, spacing=0.12)
+    full = robust_feature_map(hm.heights, BANK, 50.0)
+    cells = np.argwhere(np.ones(hm.shape, bool))[::53]
+    cells = cells[
+        (cells >= 15).all(axis=1) & (cells[:, 0] < hm.ny - 15) & (cells[:, 1] < hm.nx - 15)
+    ]
+    direct = robust_features(extract_patches(hm, cells, PatchSpec(size=SIDE)), BANK, 50.0)
+    np.testing.assert_allclose(full[cells[:, 0], cells[:, 1]], direct, atol=1e-12)
