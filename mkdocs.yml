@@ -25,6 +25,7 @@ nav:
       - 3. Optimise and verify a trajectory: tutorials/03-optimise-and-verify.md
       - 4. Bring your own robot: tutorials/04-bring-your-own-robot.md
       - 5. Compare solvers: tutorials/05-compare-solvers.md
+  - The foothold cost map: cost-map.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md

@@ -159,6 +159,10 @@ def robust_feature_map(
         shifted = padded[half + dy : half + dy + ny, half + dx : half + dx + nx]
         return np.clip(shifted - heights, -limit, limit)
 
+    def at(index: int) -> NDArray[np.float64]:
+        """Relative height of patch cell ``index`` (row-major) of every cell, ``±STAT_CLIP``."""
+        return relative(int(index // side) - half, int(index % side) - half, STAT_CLIP)
+
     offsets = [(r - k, c - k) for r in range(bank.size) for c in range(bank.size)]
     kernels = []
     for scale in (1, int(stride)):
@@ -170,7 +174,7 @@ def robust_feature_map(
     low = np.full((ny, nx), np.inf)
     high = np.full((ny, nx), -np.inf)
     for index in near:
-        value = relative(int(index // side) - half, int(index % side) - half, STAT_CLIP)
+        value = at(index)
         np.minimum(low, value, out=low)
         np.maximum(high, value, out=high)
     walled = []
@@ -180,8 +184,7 @@ def robust_feature_map(
             if cells.size:
                 highest[s] = -np.inf
             for index in cells:
-                value = relative(int(index // side) - half, int(index % side) - half, STAT_CLIP)
-                np.maximum(highest[s], value, out=highest[s])
+                np.maximum(highest[s], at(index), out=highest[s])
         walled.append(np.minimum(highest[:4], highest[4:]) / STAT_SCALE)  # [4, ny, nx]
     statistics = [low / STAT_SCALE, high / STAT_SCALE, *walled[-1]]
     statistics += [w.max(axis=0) for w in walled]
