@@ -51,6 +51,8 @@ DEFAULT_RADIUS = 0.0254 + 0.01
 #: Steepest face [rad] the oracle's default foot stands on (atan(0.9 / 1.5) − atan(0.25)).
 DEFAULT_MAX_SLOPE = float(np.arctan(0.6) - np.arctan(0.25))
 PLANE_TOLERANCE = 1e-6  # [m] residual below which grid points lie on one plane
+#: A family's hole cells of a generated map, or None for families without floors.
+HoleRule = Callable[[HeightMap], NDArray[np.bool_]] | None
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,7 +84,7 @@ def _pick(rng: np.random.Generator, fixed: dict[str, Any], name: str, draw: Any)
     return fixed.pop(name) if name in fixed else draw(rng)
 
 
-def _stones(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _stones(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     size = float(_pick(rng, fixed, "stone_size", lambda g: g.uniform(0.06, 0.16)))
     gap = float(_pick(rng, fixed, "gap", lambda g: g.uniform(0.02, 0.06)))
     params = {
@@ -102,7 +104,7 @@ def _stones(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Call
     return params, holes
 
 
-def _trench(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _trench(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     params = {
         "gap_width": float(_pick(rng, fixed, "gap_width", lambda g: g.uniform(0.04, 0.20))),
         "depth": float(_pick(rng, fixed, "depth", lambda g: g.uniform(0.15, 0.30))),
@@ -115,7 +117,7 @@ def _trench(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Call
     return params, holes
 
 
-def _stairs(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _stairs(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     sign = rng.choice([-1.0, 1.0])
     riser = float(_pick(rng, fixed, "riser", lambda g: sign * g.uniform(0.02, 0.08)))
     params = {
@@ -126,7 +128,7 @@ def _stairs(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Call
     return params, None
 
 
-def _rubble(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _rubble(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     params = {
         "density": float(_pick(rng, fixed, "density", lambda g: g.uniform(15.0, 40.0))),
         "rock_height": float(_pick(rng, fixed, "rock_height", lambda g: g.uniform(0.02, 0.08))),
@@ -135,7 +137,7 @@ def _rubble(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Call
     return params, None
 
 
-def _slope(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _slope(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     angle = np.radians(rng.choice([-1.0, 1.0]) * rng.uniform(0.0, 25.0))
     params = {
         "angle": float(_pick(rng, fixed, "angle", lambda g: angle)),
@@ -144,7 +146,7 @@ def _slope(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Calla
     return params, None
 
 
-def _blocks(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _blocks(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     params = {
         "height": float(_pick(rng, fixed, "height", lambda g: g.uniform(0.02, 0.10))),
         "block_size": float(_pick(rng, fixed, "block_size", lambda g: g.uniform(0.08, 0.30))),
@@ -152,7 +154,7 @@ def _blocks(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Call
     return params, None
 
 
-def _dem(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict, Callable]:
+def _dem(rng: np.random.Generator, fixed: dict[str, Any]) -> tuple[dict[str, Any], HoleRule]:
     params = {
         "dem": str(_pick(rng, fixed, "dem", lambda g: str(g.choice(["jacksboro", "topobathy"])))),
         "max_height": float(_pick(rng, fixed, "max_height", lambda g: g.uniform(0.03, 0.12))),
@@ -299,5 +301,5 @@ def make_family(
         empty = np.zeros(heightmap.shape, bool)
         return FamilyTerrain(family, int(seed), params, heightmap, empty, empty, "oracle")
     safe = planar_safe_mask(heightmap, radius, max_slope)
-    hole = holes(heightmap) if holes else np.zeros(heightmap.shape, bool)
+    hole = holes(heightmap) if holes is not None else np.zeros(heightmap.shape, bool)
     return FamilyTerrain(family, int(seed), params, heightmap, safe & ~hole, hole)
