@@ -7,7 +7,8 @@ the family's truth (:func:`hexopt.learning.family_data.costmap_accuracy`: safe c
 cost < 0.5; hole cells rejected, cost ≥ 0.5; DEM crops against the oracle), then runs the
 footstep search from (0, 0) to x = 1.4 m (±0.1 m) with the default planner options (or
 ``--stride``). Reported per level: the accuracies pooled over the seeds' cells, the share of
-seeds whose search reached the goal, and the median cost-map and search wall times (the machine
+seeds whose search reached the goal (and how many planned footholds lie on hole cells of the
+truth, over all seeds), and the median cost-map and search wall times (the machine
 may be shared: compare times within one run). ``--markdown PATH`` also writes the table.
 ``--leave-out FAMILY`` trains the default recipe without that family first (seeded, a few
 minutes) and scores that model instead: generalisation to a family never seen.
@@ -74,7 +75,10 @@ def _model(args: argparse.Namespace) -> Any:
     return resolve_model(None if args.model == "default" else args.model, make_terrain("flat"))
 
 
-def _search(terrain: Any, costmap: Any, args: argparse.Namespace) -> tuple[bool, float, str]:
+def _search(
+    terrain: Any, costmap: Any, hole: Any, args: argparse.Namespace
+) -> tuple[bool, float, str, int]:
+    """Plan from (0, 0) to the goal; success, time, why not, footholds on hole cells."""
     from hexopt.errors import HexoptError
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.footsteps.planner import plan_footsteps
@@ -89,13 +93,16 @@ def _search(terrain: Any, costmap: Any, args: argparse.Namespace) -> tuple[bool,
     options = PlannerOptions(stride=args.stride) if args.stride else PlannerOptions()
     start = time.perf_counter()
     try:
-        plan_footsteps(
+        plan = plan_footsteps(
             terrain, costmap.cost, costmap.valid, geom, gait, (0.0, 0.0, 0.0),
             Goal(GOAL_X, 0.0, 0.1), options,
         )  # fmt: skip
-        return True, time.perf_counter() - start, ""
     except HexoptError as error:
-        return False, time.perf_counter() - start, str(error.message)[:80]
+        return False, time.perf_counter() - start, str(error.message)[:80], 0
+    seconds = time.perf_counter() - start
+    feet = np.concatenate([phase.footholds for phase in plan.phases])
+    iy, ix = terrain.cell_of(feet[:, 0], feet[:, 1])
+    return True, seconds, "", int(hole[iy, ix].sum())
 
 
 def run_level(name: str, model: Any, seeds: list[int], args: argparse.Namespace) -> dict:
@@ -106,7 +113,7 @@ def run_level(name: str, model: Any, seeds: list[int], args: argparse.Namespace)
 
     family, pinned = LEVELS[name]
     counts = {"safe": 0, "safe_ok": 0, "hole": 0, "hole_ok": 0}
-    successes, t_map, t_search, failures = 0, [], [], []
+    successes, t_map, t_search, failures, on_holes = 0, [], [], [], 0
     for seed in seeds:
         terrain = make_family(family, seed, **pinned)
         start = time.perf_counter()
@@ -119,8 +126,9 @@ def run_level(name: str, model: Any, seeds: list[int], args: argparse.Namespace)
         counts["hole"] += int(hole.sum())
         counts["hole_ok"] += int((~accepted & hole).sum())
         if not args.no_search:
-            ok, seconds, why = _search(terrain.heightmap, costmap, args)
+            ok, seconds, why, wrong = _search(terrain.heightmap, costmap, hole, args)
             successes += ok
+            on_holes += wrong
             t_search.append(seconds)
             if not ok:
                 failures.append(f"{seed}: {why}")
@@ -138,6 +146,7 @@ def run_level(name: str, model: Any, seeds: list[int], args: argparse.Namespace)
     if not args.no_search:
         row |= {
             "search_success": successes / len(seeds),
+            "footholds_on_holes": on_holes,
             "search_s_median": statistics.median(t_search),
             "search_failures": failures[:5],
         }
