@@ -29,6 +29,7 @@ nav:
       - 7. Compare solvers on your problems: tutorials/07-compare-solvers-at-scale.md
       - 8. Learn the foothold cost from simulated walks: tutorials/08-learn-by-reinforcement.md
   - Solver comparison: solver-comparison.md
+  - The foothold cost map: cost-map.md
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md
