@@ -12,7 +12,6 @@ import sys
 from pathlib import Path
 
 from hexopt.errors import NotConvergedError, VerificationError
-from hexopt.trajopt.options import QP_SOLVERS, SOLVERS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -28,8 +27,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--terrain", type=Path, metavar="FILE", help="terrain file (default: the plan's terrain)"
     )
-    parser.add_argument("--solver", choices=SOLVERS, help="NLP solver")
-    parser.add_argument("--qp-solver", choices=QP_SOLVERS, help="QP solver of sqpmethod")
+    # No choices= here: they live in hexopt.trajopt.options, and building the command line must
+    # not import the optimiser (hexopt verify never loads it); TrajoptOptions names a bad value.
+    parser.add_argument("--solver", metavar="NAME", help="NLP solver (ipopt, fatrop, sqpmethod)")
+    parser.add_argument(
+        "--qp-solver", metavar="NAME", help="QP solver of sqpmethod (qpoases, osqp, hpipm)"
+    )
     parser.add_argument("--knots-per-phase", type=int, metavar="N", help="knot intervals a phase")
     parser.add_argument("--max-iter", type=int, metavar="N", help="solver iteration limit")
     parser.add_argument(
