@@ -112,6 +112,22 @@ def test_height_field_has_the_map_extent_and_resolution(terrain):
     assert np.isclose(field.position[2], terrain.heights.min())
 
 
+def test_twisted_cells_are_refined_to_follow_the_bilinear_surface():
+    """A map whose cells twist 1.5 cm (over max_twist 1 cm) gets a field on a 2x finer grid
+    that keeps every map node and follows the bilinear surface at the cell centres."""
+    heights = np.indices((20, 20)).sum(axis=0) % 2 * 0.015
+    terrain = HeightMap(heights, 0.01, name="mild checkerboard")
+    field = height_field(terrain, SimOptions())
+    assert (field.nrow, field.ncol) == (39, 39)
+    refined = field.elevation.reshape(39, 39) * field.size[2] + field.position[2]
+    assert np.allclose(refined[::2, ::2], heights, atol=1e-6)
+    x0, _, y0, _ = terrain.extent
+    centre = terrain.height(x0 + 0.005, y0 + 0.005)
+    assert np.isclose(refined[1, 1], centre, atol=1e-6)
+    with pytest.raises(TerrainError, match="cannot be represented"):
+        height_field(terrain, SimOptions(max_refinement=1))
+
+
 def test_twisted_terrain_is_refused():
     """A checkerboard whose cells twist more than max_twist cannot become a height field."""
     heights = np.indices((20, 20)).sum(axis=0) % 2 * 0.05

@@ -4,7 +4,10 @@ MuJoCo's height field has one elevation sample per map node, on the same extent 
 (``nrow = ny`` rows along y from ``y_min``, ``ncol = nx`` columns along x from ``x_min``), stored
 as float32 fractions of the height range. Between nodes MuJoCo triangulates each cell while
 hexopt plans on the bilinear surface: the two agree at the nodes and differ inside a cell by
-at most half the cell's twist ``|h00 + h11 − h10 − h01| / 2`` (at its centre).
+at most half the cell's twist ``|h00 + h11 − h10 − h01| / 2`` (at its centre). Where that is
+more than ``SimOptions.max_twist`` near a foothold, the field samples the bilinear surface on a
+grid refined by an integer factor k (still every map node, same extent): a refined cell twists
+k² times less.
 """
 
 from __future__ import annotations
@@ -49,8 +52,12 @@ def bilinear_twist(terrain: HeightMap) -> NDArray[np.float64]:
 
 def check_representable(
     terrain: HeightMap, options: SimOptions, near: NDArray[np.float64] | None = None
-) -> None:
+) -> int:
     """Refuse a map MuJoCo's height field cannot represent faithfully where it matters.
+
+    Returns:
+        The grid refinement factor the height field needs: the smallest integer k in
+        ``[1, options.max_refinement]`` with ``worst twist / (2 k²) <= options.max_twist``.
 
     Args:
         terrain: The height map.
@@ -69,14 +76,20 @@ def check_representable(
         mask = _near_mask(terrain, np.asarray(near, dtype=float), options.twist_radius)
         twist = np.where(mask, twist, 0.0)
     worst = float(twist.max(initial=0.0))
-    if worst > options.max_twist:
+    refinement = next(
+        (k for k in range(1, options.max_refinement + 1) if worst / k**2 <= options.max_twist),
+        None,
+    )
+    if refinement is None:
         iy, ix = np.unravel_index(int(np.argmax(twist)), twist.shape)
         x, y = terrain.position_of(iy + 0.5, ix + 0.5)
         raise TerrainError(
             f"terrain {terrain.name!r} cannot be represented as a MuJoCo height field at "
             f"{terrain.resolution * 100:g} cm: MuJoCo's triangles and hexopt's bilinear surface "
-            f"differ by {worst * 100:.2f} cm at ({float(x):.3f}, {float(y):.3f}) m "
-            f"(limit {options.max_twist * 100:g} cm, SimOptions.max_twist"
+            f"differ by {worst * 100:.2f} cm at ({float(x):.3f}, {float(y):.3f}) m, "
+            f"{worst / options.max_refinement**2 * 100:.2f} cm on a grid "
+            f"{options.max_refinement}x finer (limit {options.max_twist * 100:g} cm, "
+            "SimOptions.max_twist and max_refinement"
             + (", near a foothold)" if near is not None else ")"),
             hint="resample the height map at a finer resolution, or smooth it",
         )
@@ -88,6 +101,7 @@ def check_representable(
             f"would quantise it to {quantum:.2g} m (limit {options.height_precision:g} m)",
             hint="crop the map or subtract a plane before simulating",
         )
+    return refinement
 
 
 def _near_mask(terrain: HeightMap, points: NDArray[np.float64], radius: float) -> NDArray[np.bool_]:
@@ -107,20 +121,30 @@ def _near_mask(terrain: HeightMap, points: NDArray[np.float64], radius: float) -
 def height_field(
     terrain: HeightMap, options: SimOptions, near: NDArray[np.float64] | None = None
 ) -> HeightFieldData:
-    """The MuJoCo height field of ``terrain`` (same extent and resolution).
+    """The MuJoCo height field of ``terrain``, with the map's extent.
+
+    Its grid is the map's, or refined by the factor :func:`check_representable` asks for, with
+    the bilinear surface sampled between the map's nodes.
 
     Raises:
         TerrainError: see :func:`check_representable` (``near``: the footholds).
 
     """
-    check_representable(terrain, options, near)
+    k = check_representable(terrain, options, near)
     h = np.asarray(terrain.heights, dtype=float)
+    if k > 1:
+        x0, _, y0, _ = terrain.extent
+        xs = x0 + terrain.resolution / k * np.arange((terrain.nx - 1) * k + 1)
+        ys = y0 + terrain.resolution / k * np.arange((terrain.ny - 1) * k + 1)
+        xs, ys = np.minimum(xs, terrain.x_coords[-1]), np.minimum(ys, terrain.y_coords[-1])
+        gx, gy = np.meshgrid(xs, ys)
+        h = np.asarray(terrain.height(gx, gy), dtype=float).reshape(gx.shape)
     low = float(h.min())
     span = max(float(h.max()) - low, MIN_RANGE)
     x0, x1, y0, y1 = terrain.extent
     return HeightFieldData(
-        nrow=terrain.ny,
-        ncol=terrain.nx,
+        nrow=h.shape[0],
+        ncol=h.shape[1],
         size=(0.5 * (x1 - x0), 0.5 * (y1 - y0), span, options.terrain_base),
         position=(0.5 * (x0 + x1), 0.5 * (y0 + y1), low),
         elevation=((h - low) / span).astype(np.float32).ravel(order="C"),

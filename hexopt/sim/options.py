@@ -39,8 +39,13 @@ class SimOptions:
         max_twist: Largest allowed difference [m] between the bilinear surface hexopt plans on
             and MuJoCo's triangulated height field at a cell centre (half the cell's "twist"
             ``|h00 + h11 − h10 − h01| / 2``) in the cells the feet use (within
-            ``twist_radius`` of a foothold); a map rougher there cannot be represented at its
-            resolution and is refused.
+            ``twist_radius`` of a foothold). Where the map's own cells twist more, the height
+            field samples hexopt's bilinear surface on a grid refined by the smallest integer
+            factor up to ``max_refinement`` that brings the difference within ``max_twist`` (a
+            cell's twist falls with the square of the factor); rougher still is refused.
+        max_refinement: Largest integer factor by which the height field's grid may be finer
+            than the map's (1: the map's own nodes only). The refined field still has the
+            map's extent and its heights at every map node.
         twist_radius: Distance from a foothold [m] within which cells are checked: the foot
             sphere plus room for it to slide.
         height_precision: Largest allowed height quantisation [m] of the height field (MuJoCo
@@ -59,6 +64,7 @@ class SimOptions:
     condim: int = 3
     terrain_base: float = 0.1
     max_twist: float = 0.01
+    max_refinement: int = 2
     twist_radius: float = 0.05
     height_precision: float = 1e-5
     contact_margin: float = 0.0
@@ -87,5 +93,7 @@ class SimOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ConfigError(name, value, "must be a positive length [m]")
+        if not (isinstance(self.max_refinement, int) and 1 <= self.max_refinement <= 8):
+            raise ConfigError("max_refinement", self.max_refinement, "must be an integer in [1, 8]")
         if not (math.isfinite(self.contact_margin) and self.contact_margin >= 0):
             raise ConfigError("contact_margin", self.contact_margin, "must be >= 0 m")
