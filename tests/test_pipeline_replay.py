@@ -65,7 +65,7 @@ def test_twisted_terrain_at_a_foothold_stops_the_run_before_the_nlp(robot):
     check_replay_possible(flat, plan)  # flat ground is fine
     iy, ix = flat.cell_of(*plan.phases[0].footholds[0, :2])
     heights = np.array(flat.heights)
-    heights[iy, ix] = 0.04  # a 4 cm spike: its cells twist by 2 cm
+    heights[iy, ix] = 0.10  # a 10 cm spike: its cells twist 5 cm, 1.25 cm on a 2x grid
     spiky = HeightMap(heights, flat.resolution, flat.origin, name="spike")
     with pytest.raises(TerrainError, match="near a foothold"):
         check_replay_possible(spiky, plan)

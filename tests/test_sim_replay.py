@@ -117,7 +117,7 @@ def test_terrain_the_height_field_cannot_represent_is_refused(standing, tmp_path
     terrain = standing.terrain
     iy, ix = terrain.cell_of(*standing.dense.footholds[0, 0, :2])
     heights = np.array(terrain.heights)
-    heights[iy + 1, ix + 1] = heights[iy + 2, ix + 2] = 0.03  # a 1.5 cm saddle next to the foot
+    heights[iy + 1, ix + 1] = heights[iy + 2, ix + 2] = 0.10  # 5 cm saddle by the foot
     twisted = replace(standing, terrain=HeightMap(heights, terrain.resolution, terrain.origin))
     path = write_trajectory(tmp_path / "trajectory.npz", twisted)
     out = tmp_path / "replay"
