@@ -20,7 +20,6 @@ import argparse
 import time
 from typing import Any
 
-import mujoco
 import numpy as np
 
 DESCRIPTION = "RL step simulator (footsteps in MuJoCo, threads) vs a bare mj_step loop"
@@ -85,6 +84,9 @@ def _stepper(robot: Any, terrain: Any, start: Any, commands: list, envs: int, wo
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time the step simulator against the bare loop; return the figures."""
+    import hexopt.sim  # noqa: F401, I001  (sets MUJOCO_GL before mujoco is first imported)
+    import mujoco  # here, not at module level: `hexopt --help` loads every benchmark script
+
     from hexopt.learning.reinforcement.terrains import draw_terrain
     from hexopt.robot import load_robot
 
