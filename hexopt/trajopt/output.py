@@ -155,6 +155,44 @@ def make_trajectory(
         com=decoded["com"],
         footholds=schedule.footholds,
     )
+    return assemble_trajectory(
+        robot, knots, terrain, mu, robot_spec, trajectory_settings(options), solver_stats,
+        dense_per_interval,
+    )  # fmt: skip
+
+
+def trajectory_settings(options: TrajoptOptions, friction: str | None = None) -> dict[str, Any]:
+    """The limits a trajectory file records as its claims (``settings``), from ``options``.
+
+    Args:
+        options: The trajectory-optimisation options the trajectory was made with.
+        friction: The friction model actually enforced, when it is not ``options.friction``
+            (a peer solver that enforces the pyramid whatever the options say).
+
+    """
+    return {
+        "min_normal_force": options.min_normal_force,
+        "clearance": options.clearance,
+        "clearance_ramp": options.clearance_ramp,
+        "clearance_profile": "min(1, (min(tau, 1 - tau) / clearance_ramp)^2) * clearance",
+        "tau_scale": options.tau_scale,
+        "velocity_scale": options.velocity_scale,
+        "com_margin": options.com_margin,
+        "friction": friction or options.friction,
+    }
+
+
+def assemble_trajectory(
+    robot: Any,
+    knots: TrajectoryGrid,
+    terrain: HeightMap,
+    mu: float,
+    robot_spec: str,
+    settings: dict[str, Any],
+    solver_stats: dict[str, Any],
+    dense_per_interval: int = 10,
+) -> Trajectory:
+    """A :class:`Trajectory` of ``knots`` with its dense copy made by the file's own rule."""
     # between knots only unilateral contact is asked (f_n >= 0): the NLP's minimum normal force
     # is a margin at its knots; the dense forces need only be physically realisable
     dense, failed = dense_grid(robot, knots, dense_per_interval, terrain, mu, 0.0)
@@ -168,15 +206,6 @@ def make_trajectory(
         terrain=terrain,
         mu=mu,
         integration=INTEGRATION_RULE,
-        settings={
-            "min_normal_force": options.min_normal_force,
-            "clearance": options.clearance,
-            "clearance_ramp": options.clearance_ramp,
-            "clearance_profile": "min(1, (min(tau, 1 - tau) / clearance_ramp)^2) * clearance",
-            "tau_scale": options.tau_scale,
-            "velocity_scale": options.velocity_scale,
-            "com_margin": options.com_margin,
-            "friction": options.friction,
-        },
+        settings=settings,
         solver=solver_stats | {"dense_force_failures": failed},
     )

@@ -19,6 +19,7 @@ import numpy as np
 
 from hexopt.trajopt.guess import initial_guess
 from hexopt.trajopt.options import TrajoptOptions
+from hexopt.trajopt.output import trajectory_settings
 from hexopt.trajopt.schedule import knot_schedule
 
 #: Peer solver name → walk-model flavour.
@@ -45,19 +46,6 @@ class PeerResult:
     solve_s: float
     build_s: float
     stats: dict[str, Any] = field(default_factory=dict)
-
-
-def _settings(options: TrajoptOptions) -> dict[str, Any]:
-    return {
-        "min_normal_force": options.min_normal_force,
-        "clearance": options.clearance,
-        "clearance_ramp": options.clearance_ramp,
-        "clearance_profile": "min(1, (min(tau, 1 - tau) / clearance_ramp)^2) * clearance",
-        "tau_scale": options.tau_scale,
-        "velocity_scale": options.velocity_scale,
-        "com_margin": options.com_margin,
-        "friction": "pyramid",
-    }
 
 
 def solve_with_peer(
@@ -121,8 +109,9 @@ def solve_with_peer(
     if success and not converged:
         status = f"converged with dynamics gaps {gaps:.1e}"
     stats |= {"status": status, "converged": converged, "iterations": int(solver.iter)}
+    settings = trajectory_settings(options, friction="pyramid")  # the pyramid, whatever options say
     trajectory = peer_trajectory(
-        robot, terrain, schedule, xs_out, accelerations, us_out, _settings(options), mu,
+        robot, terrain, schedule, xs_out, accelerations, us_out, settings, mu,
         plan.robot, stats | {"solve_time": solve_s},
     )  # fmt: skip
     return PeerResult(

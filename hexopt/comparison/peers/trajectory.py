@@ -18,10 +18,9 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from hexopt.io.trajectory_file import INTEGRATION_RULE, Trajectory, TrajectoryGrid
-from hexopt.paths import relative_to_repo
+from hexopt.io.trajectory_file import Trajectory, TrajectoryGrid
 from hexopt.trajopt.dense_forces import distribute_forces
-from hexopt.trajopt.output import dense_grid
+from hexopt.trajopt.output import assemble_trajectory
 
 
 def _knot_forces(
@@ -105,17 +104,6 @@ def peer_trajectory(
         t=schedule.t, q=q, v=v, a=a, tau=tau, forces=forces, contact=schedule.contact,
         feet=feet, com=com, footholds=schedule.footholds,
     )  # fmt: skip
-    dense, failed = dense_grid(robot, knots, dense_per_interval, terrain, mu, 0.0)
-    return Trajectory(
-        knots=knots,
-        dense=dense,
-        joint_names=tuple(robot.joint_names),
-        foot_names=tuple(robot.foot_frames),
-        robot=robot_spec,
-        robot_urdf=relative_to_repo(robot.urdf_path),
-        terrain=terrain,
-        mu=mu,
-        integration=INTEGRATION_RULE,
-        settings=settings,
-        solver=solver_stats | {"dense_force_failures": failed},
+    return assemble_trajectory(
+        robot, knots, terrain, mu, robot_spec, settings, solver_stats, dense_per_interval
     )
