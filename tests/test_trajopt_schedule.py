@@ -4,9 +4,13 @@ import pytest
 from hexopt.errors import ConfigError
 from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
-from hexopt.trajopt.blocks import clearance_fraction, interval_swing_fraction, touchdown
 from hexopt.trajopt.guess import initial_guess, static_forces
-from hexopt.trajopt.schedule import knot_schedule
+from hexopt.trajopt.schedule import (
+    clearance_fraction,
+    interval_swing_fraction,
+    knot_schedule,
+    touchdown,
+)
 from hexopt.trajopt.standard_plans import tripod_walk_plan
 
 

@@ -1,19 +1,19 @@
 """Named constraint rows of the NLP, so a violation can be reported by name, knot and time.
 
-Every block added to a :class:`ConstraintSet` keeps its name (e.g. ``"torque_limits"``), the
-knot and time it belongs to, a detail (foot or joint names) and the scale that makes its rows
-comparable (violations are ranked after dividing by the scale).
+Every row (and variable bound) has a :class:`RowInfo`, made by the constraint class that owns it
+(:mod:`hexopt.trajopt.formulation`): its family name (e.g. ``"torque_limits"``), the knot and
+time it belongs to, a detail (foot or joint names), the scale that makes its rows comparable
+(violations are ranked after dividing by the scale) and how far the diagnosis may relax it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
-import casadi as ca
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 
 @dataclass(frozen=True)
@@ -27,6 +27,8 @@ class RowInfo:
         detail: Which component (joint, foot and axis, edge ...).
         scale: Size of a meaningful violation, in the row's units.
         unit: Unit of the row.
+        relaxation: Size of a meaningful relaxation in the elastic diagnosis
+            (:mod:`hexopt.trajopt.diagnosis`); ``None`` for rows that never give way (physics).
 
     """
 
@@ -36,6 +38,7 @@ class RowInfo:
     detail: str
     scale: float
     unit: str
+    relaxation: float | None = None
 
 
 @dataclass(frozen=True)
@@ -67,61 +70,6 @@ class Violation:
             f"{self.block} at knot {self.knot} (t={self.time:.3f} s) {self.detail}: "
             f"violated by {self.amount:.3g} {self.unit}"
         )
-
-
-@dataclass
-class ConstraintSet:
-    """Accumulates constraint expressions with bounds and row names."""
-
-    exprs: list[Any] = field(default_factory=list)
-    lower: list[NDArray[np.float64]] = field(default_factory=list)
-    upper: list[NDArray[np.float64]] = field(default_factory=list)
-    rows: list[RowInfo] = field(default_factory=list)
-
-    def add(
-        self,
-        block: str,
-        expr: Any,
-        lower: ArrayLike,
-        upper: ArrayLike,
-        *,
-        knot: int = -1,
-        time: float = float("nan"),
-        details: Sequence[str] | str = "",
-        scale: float = 1.0,
-        unit: str = "",
-    ) -> None:
-        """Add ``lower <= expr <= upper`` (scalars broadcast) as rows of block ``block``."""
-        expr = ca.vec(expr)
-        n = expr.shape[0]
-        if n == 0:
-            return
-        self.exprs.append(expr)
-        self.lower.append(np.broadcast_to(np.asarray(lower, dtype=float), (n,)).copy())
-        self.upper.append(np.broadcast_to(np.asarray(upper, dtype=float), (n,)).copy())
-        names = [details] * n if isinstance(details, str) else list(details)
-        if len(names) != n:
-            raise ValueError(f"{block}: {len(names)} details for {n} rows")
-        self.rows += [RowInfo(block, knot, time, d, scale, unit) for d in names]
-
-    def equal(self, block: str, expr: Any, value: ArrayLike = 0.0, **info: Any) -> None:
-        """Add ``expr == value``."""
-        self.add(block, expr, value, value, **info)
-
-    @property
-    def size(self) -> int:
-        """Number of rows."""
-        return len(self.rows)
-
-    def expression(self) -> Any:
-        """All rows stacked."""
-        return ca.vertcat(*self.exprs) if self.exprs else ca.MX(0, 1)
-
-    def bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """``(lbg, ubg)`` stacked."""
-        if not self.rows:
-            return np.zeros(0), np.zeros(0)
-        return np.concatenate(self.lower), np.concatenate(self.upper)
 
 
 def violations(

@@ -19,7 +19,7 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from hexopt.trajopt.blocks import tangent_basis
+from hexopt.trajopt.formulation.parameters import tangent_basis
 
 N_SIDES = 16  # faces of the pyramid inscribed in the friction cone
 

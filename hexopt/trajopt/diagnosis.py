@@ -2,15 +2,17 @@ r"""Which limits make a failed NLP infeasible: an elastic (L1-relaxed) re-solve.
 
 When the solver fails, the violations at its last iterate say little: mid-way, any block may be
 the worst. The elastic problem keeps the physics hard (dynamics, integration, stance contact)
-and lets every *limit* row ``lo ≤ g ≤ up`` of the families in :data:`ELASTIC_BLOCKS` give way by
-a slack ``s ≥ 0`` paid for in the cost:
+and lets every *limit* row ``lo ≤ g ≤ up`` give way by a slack ``s ≥ 0`` paid for in the cost;
+which rows are limits, and their σ, is each constraint class's ``relaxation``
+(:mod:`hexopt.trajopt.formulation`, carried by every :class:`~hexopt.trajopt.constraints.RowInfo`):
 
 .. math:: \min\ J(w) + \rho \sum_j s_j / \sigma_j \quad
     \text{s.t. physics}(w) = 0,\ \ lo_j - s_j \le g_j(w) \le up_j + s_j
 
-(``σ_j`` a typical size of the block's rows). The exact-penalty property makes the slacks zero
-when the limits can be met; the rows whose slack stays positive are the limits the plan cannot
-meet, reported by name, knot and time with the amount they must give.
+(``σ_j`` the row's ``relaxation``, a typical size of a meaningful relaxation). The
+exact-penalty property makes the slacks zero when the limits can be met; the rows whose slack
+stays positive are the limits the plan cannot meet, reported by name, knot and time with the
+amount they must give.
 """
 
 from __future__ import annotations
@@ -26,17 +28,6 @@ from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.solvers import make_solver, run_solver
 from hexopt.trajopt.transcription import WalkingNLP
 
-#: Limit families that may give way, with the size σ of a meaningful relaxation in their units.
-ELASTIC_BLOCKS: dict[str, float] = {
-    "torque_limits": 1e-2,
-    "friction_cone": 1e-3,
-    "min_normal_force": 1e-3,
-    "support_polygon": 1e-3,
-    "swing_clearance": 1e-3,
-    "step_height": 1e-3,
-    "joint_position_limits": 1e-3,
-    "joint_velocity_limits": 1e-3,
-}
 PENALTY = 10.0
 SLACK_THRESHOLD = 1e-5  # relaxations below this (in σ units) count as zero
 
@@ -81,7 +72,7 @@ def _sides(
     """Find the indices of the elastic rows' finite lower and upper sides, and their infos."""
     lo_idx, up_idx, lo_info, up_info = [], [], [], []
     for j, info in enumerate(rows):
-        sigma = ELASTIC_BLOCKS.get(info.block)
+        sigma = info.relaxation
         if sigma is None or lower[j] == upper[j]:
             continue
         if np.isfinite(lower[j]):
@@ -107,10 +98,10 @@ def _elastic_rows(
 def diagnose(nlp: WalkingNLP, options: TrajoptOptions, w_start: np.ndarray) -> Diagnosis:
     """Re-solve ``nlp`` with its limits made elastic, from ``w_start``; name what must give."""
     w, g = nlp.nlp["x"], nlp.nlp["g"]
-    hard = [j for j, r in enumerate(nlp.rows) if r.block not in ELASTIC_BLOCKS]
+    hard = [j for j, r in enumerate(nlp.rows) if r.relaxation is None]
     g_ex, g_s, g_lo, g_up, g_info = _elastic_rows(g, nlp.lbg, nlp.ubg, nlp.rows, "sg")
     v_ex, v_s, v_lo, v_up, v_info = _elastic_rows(w, nlp.lbw, nlp.ubw, nlp.var_rows, "sw")
-    relaxed_vars = {j for j, r in enumerate(nlp.var_rows) if r.block in ELASTIC_BLOCKS}
+    relaxed_vars = {j for j, r in enumerate(nlp.var_rows) if r.relaxation is not None}
     lbw = np.array([-np.inf if j in relaxed_vars else b for j, b in enumerate(nlp.lbw)])
     ubw = np.array([np.inf if j in relaxed_vars else b for j, b in enumerate(nlp.ubw)])
     slacks = ca.vertcat(g_s, v_s)

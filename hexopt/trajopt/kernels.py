@@ -27,15 +27,10 @@ from typing import Any
 import casadi as ca
 
 from hexopt.terrain.heightmap import HeightMap
+from hexopt.trajopt.formulation import WalkingFormulation
 from hexopt.trajopt.ground import InterpolantGround, LocalQuadraticGround
 from hexopt.trajopt.kernel_cache import compiled_functions
 from hexopt.trajopt.options import TrajoptOptions
-from hexopt.trajopt.stage import (
-    interval_function,
-    interval_points_function,
-    knot_function,
-    knot_points_function,
-)
 
 
 @dataclass(frozen=True)
@@ -89,14 +84,22 @@ def _hessian(
 
 
 def symbolic_kernels(
-    robot: Any, twin: Any, terrain: HeightMap, options: TrajoptOptions
+    robot: Any,
+    twin: Any,
+    terrain: HeightMap,
+    options: TrajoptOptions,
+    formulation: WalkingFormulation | None = None,
 ) -> StageKernels:
-    """The SX kernels (terrain inline for ``kernels = "sx"``, as data otherwise)."""
+    """The SX kernels of ``formulation`` (terrain inline for ``kernels = "sx"``, else data).
+
+    ``formulation`` defaults to the standard one of ``robot`` and ``options``.
+    """
     inline = options.kernels == "sx"
     height = terrain.casadi_interpolant("bspline")
     ground = InterpolantGround(height) if inline else LocalQuadraticGround()
-    knot = knot_function(robot, twin, ground, options)
-    interval = interval_function(robot, twin, ground, options)
+    formulation = formulation or WalkingFormulation(robot, options)
+    knot = formulation.knot_function(twin, ground)
+    interval = formulation.interval_function(twin, ground)
     w, p, t = _symbols(knot)
     rows, costs, residuals = knot(w, p, t)
     cost = ca.sum1(costs)
@@ -120,8 +123,8 @@ def symbolic_kernels(
         else _hessian(
             f"hexopt_interval_hess_{hessian}", rows_i, rate, residual_i, w01, i_in, hessian
         ),
-        knot_points=None if inline else knot_points_function(robot, twin),
-        interval_points=None if inline else interval_points_function(robot, twin, options),
+        knot_points=None if inline else formulation.knot_points_function(twin),
+        interval_points=None if inline else formulation.interval_points_function(twin),
         ground_per_point=ground.per_point,
     )
 

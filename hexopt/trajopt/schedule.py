@@ -176,3 +176,26 @@ def knot_schedule(plan: FootstepPlan, knots_per_phase: int) -> KnotSchedule:
     return KnotSchedule(
         t, phase, contact, footholds, frac, start_pts, reference, apex, body_p, body_r
     )
+
+
+def touchdown(schedule: KnotSchedule, k: int, i: int) -> bool:
+    """Whether knot ``k`` starts a stance of foot ``i`` (first knot, or after a swing knot)."""
+    return bool(schedule.contact[k, i]) and (k == 0 or not schedule.contact[k - 1, i])
+
+
+def interval_swing_fraction(schedule: KnotSchedule, k: int, i: int, frac: float) -> float:
+    """Swing progress of foot ``i`` at fraction ``frac`` of interval ``[t_k, t_k+1]``."""
+    start = 0.0 if schedule.contact[k, i] else schedule.swing_fraction[k, i]
+    end = 1.0 if schedule.contact[k + 1, i] else schedule.swing_fraction[k + 1, i]
+    return float(start + frac * (end - start))
+
+
+def clearance_fraction(tau: NDArray[np.float64] | float, ramp: float) -> NDArray[np.float64]:
+    """Return the required fraction of the clearance at swing progress ``tau``: a quadratic ramp.
+
+    ``min(1, (min(τ, 1−τ) / ramp)²)``: zero at lift-off and touch-down (where the foot rests on
+    its foothold, so its height grows quadratically), the full clearance mid-swing. The
+    verifier applies the same profile.
+    """
+    tau = np.asarray(tau, dtype=float)
+    return np.minimum(1.0, (np.minimum(tau, 1.0 - tau) / ramp) ** 2)

@@ -4,25 +4,14 @@ Decision variables, stage-wise (knot ``k = 0 … N-1``): local configuration coo
 ``δ_k`` [nv] about the guess (:mod:`hexopt.trajopt.chart`), velocity ``v_k`` [nv], acceleration
 ``a_k`` [nv] and the 3-D world forces of all feet in units of ``m·g`` (swing feet fixed to 0).
 
-Constraints (named blocks, see :mod:`hexopt.trajopt.constraints`; rows per knot from
-:mod:`hexopt.trajopt.stage`):
-
-* ``integration_q``, ``integration_v``: constant tangent-space acceleration per interval,
-  ``v_{k+1} = v_k + a_k Δt`` and ``q_{k+1} = integrate(q_k, v_k Δt + a_k Δt²/2)``;
-* ``dynamics_base``: the 6 base rows of ``RNEA(q, v, a) − Σ J_iᵀ f_i`` vanish (full rigid-body
-  dynamics); ``torque_limits``: its joint rows within the (scaled) URDF effort limits;
-* ``stance_position``: stance feet at their footholds at every knot; ``stance_velocity``: at
-  rest at the first knot of each stance (touch-down). Zero velocity at later stance knots
-  follows from the fixed positions and the integration rule up to O(Δt³) terms and is asked
-  again in the cost: imposing it as a constraint too makes the constraint Jacobian nearly rank
-  deficient (fixed positions at k and k+1 and zero velocities at k and k+1 all pin ``J a_k``);
-* ``friction_cone`` (pyramid inscribed in the cone, or the exact cone) about the terrain normal
-  at the foothold; ``min_normal_force``;
-* ``support_polygon``: CoM ground projection inside the stance polygon with a margin;
-* ``swing_clearance``: swing feet above the terrain (B-spline of the height map) by the
-  required clearance, at the knots and at ``swing_samples`` instants inside every interval;
-  ``step_height``: the mid-swing foot reaches the plan's apex (times a fraction);
-* variable bounds: joint positions and velocities, rest at the ends, zero swing forces.
+Constraints, costs and bounds: one class each in :mod:`hexopt.trajopt.formulation`, assembled by
+:class:`~hexopt.trajopt.formulation.WalkingFormulation` (its module docstring lists them). This
+module only maps the formulation's knot and interval functions over the grid (through the
+kernels of the ``kernels`` option) and orders their rows stage-wise: for each knot ``k``, the
+gap rows of interval ``k`` (the integration rule ``k -> k+1``), then the knot's path rows, then
+the interval's other rows (which depend on knot ``k`` only, e.g. clearance samples); the last
+knot's rows close the list. That is the order structure-exploiting solvers (fatrop) want:
+``[gap_0, path_0, gap_1, ...]``.
 """
 
 from __future__ import annotations
@@ -35,16 +24,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.terrain.heightmap import HeightMap
-from hexopt.trajopt import blocks as blocks_
 from hexopt.trajopt.constraints import RowInfo
 from hexopt.trajopt.derivatives import Assembly
+from hexopt.trajopt.formulation import ProblemData, Row, WalkingFormulation
 from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
-from hexopt.trajopt.stage import COST_NAMES, KnotRows
-
-GRAVITY = 9.81
 
 
 @dataclass
@@ -104,6 +90,7 @@ def build_nlp(
     mu: float,
     *,
     stagewise_hessian: bool = False,
+    formulation: WalkingFormulation | None = None,
 ) -> WalkingNLP:
     """Transcribe the walking problem (schedule legs in the robot's order).
 
@@ -117,61 +104,60 @@ def build_nlp(
         mu: Friction coefficient.
         stagewise_hessian: Leave out the cost terms that couple neighbouring knots (the force
             rate), for back-ends that need a stage-wise Lagrangian Hessian.
+        formulation: The constraints, costs and bounds (default: the standard
+            :class:`~hexopt.trajopt.formulation.WalkingFormulation` of ``robot`` and ``options``).
 
     """
-    nv, nj = robot.nv, robot.nj
-    legs = tuple(robot.leg_names)
-    nf, n = len(legs), schedule.n
-    weight = robot.mass * GRAVITY
+    nv = robot.nv
+    n = schedule.n
     height = terrain.casadi_interpolant("bspline")
-    nw = 3 * nv + 3 * nf
+    formulation = formulation or WalkingFormulation(robot, options)
+    data = ProblemData(robot, terrain, schedule, guess, options, mu)
+    nw = formulation.dims.nw
     w = ca.MX.sym("w", nw * n)
     W = ca.reshape(w, nw, n)
-    P = blocks_.knot_parameters(robot, terrain, schedule, guess, mu)
-    PI = np.vstack([guess.q[:-1].T, guess.q[1:].T, schedule.dt[None, :]])
-
-    layout = KnotRows(nf, nj, options.friction == "pyramid")
-    rows_k = blocks_.knot_row_bounds(layout, robot, schedule, options, weight, mu)
-    rows_i = blocks_.interval_row_bounds(robot, schedule, options)
+    P = formulation.knot_parameter_values(data)
+    PI = formulation.interval_parameter_values(data)
+    n_knot_rows = formulation.knot_function_size
+    n_int_rows = formulation.interval_function_size
     index, lbg, ubg, rows = [], [], [], []
     stage_rows: list[int] = []
-    n_knot_rows = layout.size
-    n_int_rows = 2 * nv + nf * options.swing_samples
-    offset_int = n_knot_rows * n
-    # stage-wise order, as fatrop's structure detection wants it ([gap_0, path_0, gap_1, ...]):
-    # the integration rows k -> k+1, then the knot's rows, then the interval's swing samples
-    # (which depend on knot k only); the last knot's rows close the list
     for k in range(n):
-        stage: list[tuple[int, float, float, RowInfo]] = []
+        stage: list[Row] = []
+        gap: list[Row] = []
+        path: list[Row] = []
         if k < n - 1:
-            base_i = offset_int + k * n_int_rows
-            stage += [(base_i + j, lo, up, r) for j, lo, up, r in rows_i[k] if j < 2 * nv]
-        stage += [(k * n_knot_rows + j, lo, up, r) for j, lo, up, r in rows_k[k]]
+            base_i = n_knot_rows * n + k * n_int_rows
+            gap, path = formulation.interval_rows(data, k)
+            stage += [(base_i + j, lo, up, r) for j, lo, up, r in gap]
+        stage += [
+            (k * n_knot_rows + j, lo, up, r) for j, lo, up, r in formulation.knot_rows(data, k)
+        ]
         if k < n - 1:
-            stage += [(base_i + j, lo, up, r) for j, lo, up, r in rows_i[k] if j >= 2 * nv]
-        stage_rows.append(len(stage) - (2 * nv if k < n - 1 else 0))
+            stage += [(base_i + j, lo, up, r) for j, lo, up, r in path]
+        stage_rows.append(len(stage) - len(gap))
         for j, lo, up, info in stage:
             index.append(j)
             lbg.append(lo)
             ubg.append(up)
             rows.append(info)
-    # the force-rate term couples u_k and u_k+1
+    # the interval costs (force rate) couple u_k and u_k+1
     rate_weight = 0.0 if stagewise_hessian else 1.0 / float(schedule.t[-1] - schedule.t[0])
 
     def assembly(kernels: Any) -> Assembly:
         return Assembly(kernels, height, P, PI, index, 1.0 / n, rate_weight)
 
-    symbolic = symbolic_kernels(robot, twin, terrain, options)
+    symbolic = symbolic_kernels(robot, twin, terrain, options, formulation)
     reference = assembly(symbolic)
     g, objective, cost_vector = reference.values(W)
-    lbw, ubw, w0, var_rows = blocks_.variable_bounds(robot, schedule, guess, weight, options)
+    lbw, ubw, w0, var_rows = formulation.variables(data)
     derivatives, compile_times = None, {}
     if options.structured_derivatives:
         compiled = options.kernels == "compiled"
         fast = assembly(compile_kernels(symbolic) if compiled else symbolic)
         derivatives = fast.derivative_functions()
         compile_times = fast.kernels.compile_times
-    outputs = _outputs_function(robot, twin, w, W, guess, weight, cost_vector, options)
+    outputs = _outputs_function(robot, twin, w, W, guess, data.weight, cost_vector, formulation)
     return WalkingNLP(
         nlp={"x": w, "f": objective, "g": g},
         w0=w0,
@@ -183,7 +169,7 @@ def build_nlp(
         var_rows=var_rows,
         outputs=outputs,
         q_ref=guess.q,
-        cost_names=COST_NAMES,
+        cost_names=formulation.cost_names,
         stage_size=nw,
         derivatives=derivatives,
         compile_times=compile_times,
@@ -200,12 +186,11 @@ def _outputs_function(
     guess: InitialGuess,
     weight: float,
     cost_vector: Any,
-    options: TrajoptOptions,
+    formulation: WalkingFormulation,
 ) -> ca.Function:
     from hexopt.trajopt.chart import from_chart
 
-    nv, nq = robot.nv, robot.nq
-    nf = len(robot.leg_names)
+    nv, nq, nf = robot.nv, robot.nq, formulation.dims.nf
     q_ref, delta = ca.SX.sym("q_ref", nq), ca.SX.sym("delta", nv)
     v, a, f = ca.SX.sym("v", nv), ca.SX.sym("a", nv), ca.SX.sym("f", 3 * nf)
     q = from_chart(q_ref, delta)
@@ -215,12 +200,13 @@ def _outputs_function(
         [q, tau[6:], ca.vec(twin.foot_positions(q)), twin.com(q)],
     )  # fmt: skip
     n = guess.q.shape[0]
+    forces = W[3 * nv : 3 * nv + 3 * nf, :]
     Q, TAU, FEET, COM = per_knot.map(n)(
-        ca.DM(guess.q.T), W[:nv, :], W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], W[3 * nv :, :]
+        ca.DM(guess.q.T), W[:nv, :], W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces
     )
     return ca.Function(
         "outputs",
         [w],
-        [Q, W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], W[3 * nv :, :] * weight, TAU, FEET, COM,
+        [Q, W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces * weight, TAU, FEET, COM,
          cost_vector],
     )  # fmt: skip
