@@ -33,6 +33,7 @@ nav:
   - Reference:
       - Problem files: reference/problem-file.md
       - Output files: reference/trajectory-file.md
+      - The NLP's formulation: reference/nlp-formulation.md
       - Command line: reference/cli.md
       - Replay results: reference/replay-results.md
 validation:

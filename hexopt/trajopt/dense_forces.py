@@ -39,8 +39,14 @@ def distribute_forces(
     target: NDArray[np.float64],
     mu: float,
     min_normal: float,
+    *,
+    torques: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> NDArray[np.float64] | None:
     """Forces ``[ns, 3]`` realising ``base_rnea`` [6] nearest ``target``, or None if none exist.
+
+    With torque limits, the joint torques are kept within them too; when no such forces exist,
+    the forces without the torque rows are returned (the torques then exceed a limit and the
+    verifier says so).
 
     Args:
         base_jacobians: ``[ns, 3, 6]`` base columns of the stance feet's linear Jacobians.
@@ -49,15 +55,40 @@ def distribute_forces(
         target: ``[ns, 3]`` forces to stay close to [N].
         mu: Friction coefficient.
         min_normal: Minimum normal force [N].
+        torques: ``(joint_jacobians [ns, 3, nj], joint_rnea [nj], limits [nj])``: the joint
+            columns of the stance feet's Jacobians, the joint rows of RNEA(q, v, a) [N·m] and
+            the effort limits [N·m]; the torques are ``joint_rnea − Σ Jᵢᵀ fᵢ``.
     """
-    ns = len(target)
-    if ns == 0:
+    if len(target) == 0:
         return None
+    if torques is not None:
+        found = _solve(base_jacobians, base_rnea, normals, target, mu, min_normal, torques)
+        if found is not None:
+            return found
+    return _solve(base_jacobians, base_rnea, normals, target, mu, min_normal, None)
+
+
+def _solve(
+    base_jacobians: NDArray[np.float64],
+    base_rnea: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    target: NDArray[np.float64],
+    mu: float,
+    min_normal: float,
+    torques: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None,
+) -> NDArray[np.float64] | None:
+    ns = len(target)
     eq = np.hstack([base_jacobians[i].T for i in range(ns)])
     cone = sp.block_diag([_cone_rows(normals[i], mu) for i in range(ns)])
-    a_all = sp.vstack([sp.csc_matrix(eq), cone]).tocsc()
+    blocks = [sp.csc_matrix(eq), cone]
     lower = np.r_[base_rnea, np.tile(np.r_[min_normal, np.zeros(N_SIDES)], ns)]
     upper = np.r_[base_rnea, np.full((N_SIDES + 1) * ns, np.inf)]
+    if torques is not None:
+        joint_jac, joint_rnea, limits = torques
+        blocks.append(sp.csc_matrix(np.hstack([joint_jac[i].T for i in range(ns)])))
+        lower = np.r_[lower, joint_rnea - limits]
+        upper = np.r_[upper, joint_rnea + limits]
+    a_all = sp.vstack(blocks).tocsc()
     solver = osqp.OSQP()
     solver.setup(
         sp.identity(3 * ns, format="csc"), -target.ravel(), a_all, lower, upper,
@@ -69,4 +100,9 @@ def distribute_forces(
     forces = result.x.reshape(ns, 3)
     if np.abs(eq @ result.x - base_rnea).max() > 1e-6 * max(1.0, np.abs(base_rnea).max()):
         return None
+    if torques is not None:
+        joint_jac, joint_rnea, limits = torques
+        tau = joint_rnea - np.hstack([joint_jac[i].T for i in range(ns)]) @ result.x
+        if np.any(np.abs(tau) > limits * (1.0 + 1e-6)):
+            return None
     return forces

@@ -90,6 +90,11 @@ class TrajoptOptions:
             difference between its smooth B-spline terrain and the bilinear map [m].
         swing_samples: Extra samples per knot interval where the NLP enforces swing clearance
             (the verifier samples more densely still).
+        dynamics_samples: Instants ``Δt·j/m``, ``j = 1…m``, inside every knot interval (the last
+            one its end, before the acceleration changes) where the NLP enforces the base rows
+            of the dynamics, the torque limits and the friction cone with contact forces of
+            their own, so that the limits hold between knots, on the dense trajectory; 0 keeps
+            them at the knots only. See :mod:`hexopt.trajopt.formulation.samples`.
         step_height_fraction: Fraction of the plan's step height the mid-swing foot must reach
             above the higher of lift-off and touch-down, in [0, 1].
         rest_at_ends: Start at rest (v = 0) and end at rest (v = a = 0).
@@ -131,6 +136,7 @@ class TrajoptOptions:
     clearance_ramp: float = 0.25
     clearance_margin: float = 0.005
     swing_samples: int = 2
+    dynamics_samples: int = 2
     step_height_fraction: float = 0.8
     rest_at_ends: bool = True
     tau_scale: float = 1.0
@@ -158,6 +164,7 @@ class TrajoptOptions:
         _choice("friction", self.friction, FRICTION_MODELS)
         _at_least("knots_per_phase", self.knots_per_phase, 2)
         _at_least("swing_samples", self.swing_samples, 0)
+        _at_least("dynamics_samples", self.dynamics_samples, 0)
         _at_least("max_iter", self.max_iter, 1)
         _at_least("print_level", self.print_level, 0)
         if self.mu is not None:
@@ -256,6 +263,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "clearance_ramp": (int, float),
     "clearance_margin": (int, float),
     "swing_samples": (int,),
+    "dynamics_samples": (int,),
     "step_height_fraction": (int, float),
     "rest_at_ends": (bool,),
     "tau_scale": (int, float),

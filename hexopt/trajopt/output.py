@@ -2,10 +2,14 @@
 
 The dense copy follows the same integration rule as the NLP (constant tangent-space
 acceleration per interval, ``pinocchio.integrate``), so it is exact, not an approximation.
-Dense forces: for feet in contact at both ends of an interval, the forces nearest the linear
-interpolation of the knot forces that realise the base rows of the dynamics at that sample
-inside the friction pyramid (:mod:`hexopt.trajopt.dense_forces`); zero on feet in the air.
-Dense torques are the joint rows of ``RNEA − Σ Jᵀf`` with those forces.
+Dense forces: for feet in contact at both ends of an interval, the forces nearest the
+piecewise-linear path through the knot forces and the NLP's forces at its dynamics samples
+(:mod:`hexopt.trajopt.formulation.samples`) that realise the base rows of the dynamics at that
+sample inside the friction pyramid and, given the limits, with the joint torques inside them
+(:mod:`hexopt.trajopt.dense_forces`); zero on feet in the air. With a multiple of the NLP's
+``dynamics_samples`` dense samples per interval, every NLP sample is a dense sample, whose
+forces the NLP already made feasible. Dense torques are the joint rows of ``RNEA − Σ Jᵀf``
+with those forces.
 """
 
 from __future__ import annotations
@@ -27,9 +31,11 @@ from hexopt.trajopt.transcription import WalkingNLP
 
 def decode(nlp: WalkingNLP, w: NDArray[np.float64], n_feet: int) -> dict[str, NDArray[np.float64]]:
     """Knot arrays (rows = knots) and the cost terms from a decision vector."""
-    q, v, a, f, tau, feet, com, costs = (np.asarray(x) for x in nlp.outputs(w))
+    q, v, a, f, tau, feet, com, costs, samples = (np.asarray(x) for x in nlp.outputs(w))
     n = q.shape[1]
+    m = samples.shape[0] // (3 * n_feet)
     return {
+        "sample_forces": samples.T.reshape(n, m, n_feet, 3),
         "q": q.T,
         "v": v.T,
         "a": a.T,
@@ -52,6 +58,7 @@ def _frame_quantities(
     normals: NDArray,
     mu: float,
     min_normal: float,
+    tau_limits: NDArray | None,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray, int]:
     """Dense forces realising the base wrench (see :mod:`dense_forces`), torques, feet, CoM."""
     data = model.createData()
@@ -68,9 +75,11 @@ def _frame_quantities(
             [pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in foot_ids]
         )
         down = np.flatnonzero(stance[k])
+        torques = None if tau_limits is None else (jac[down][:, :, 6:], gen[6:], tau_limits)
         found = distribute_forces(
-            jac[down][:, :, :6], gen[:6], normals[k, down], forces[k, down], mu, min_normal
-        )
+            jac[down][:, :, :6], gen[:6], normals[k, down], forces[k, down], mu, min_normal,
+            torques=torques,
+        )  # fmt: skip
         if found is None:
             failed += 1
         else:
@@ -90,8 +99,23 @@ def dense_grid(
     terrain: HeightMap,
     mu: float,
     min_normal: float,
+    *,
+    sample_forces: NDArray | None = None,
+    tau_limits: NDArray | None = None,
 ) -> tuple[TrajectoryGrid, int]:
     """Resample the knot grid with ``per_interval`` samples per interval (plus the last knot).
+
+    Args:
+        robot: The robot.
+        knots: The knot grid.
+        per_interval: Dense samples per interval.
+        terrain: Height map (normals at the footholds).
+        mu: Friction coefficient.
+        min_normal: Minimum normal force of the dense forces [N].
+        sample_forces: ``[N, m, nf, 3]`` forces at the NLP's ``m`` dynamics samples of the
+            interval each knot starts [N]; the dense forces follow the path through them.
+        tau_limits: ``[nj]`` effort limits [N·m] the dense torques must respect (where forces
+            that do exist).
 
     Returns the grid and the number of samples whose forces could not be made consistent.
     """
@@ -114,21 +138,41 @@ def dense_grid(
             rows["a"].append(knots.a[k])
             if j == 0:
                 rows["forces"].append(knots.forces[k])
-                rows["contact"].append(both)
             else:
-                f = (1 - frac) * knots.forces[k] + frac * knots.forces[k + 1]
+                f = _force_path(knots, sample_forces, k, frac)
                 rows["forces"].append(np.where(both[:, None], f, 0.0))
-                rows["contact"].append(both)
+            rows["contact"].append(both)
             rows["footholds"].append(knots.footholds[k])
     arrays = {key: np.asarray(value) for key, value in rows.items()}
     foot_ids = list(robot.foot_frame_ids)
     normals = terrain.normal(arrays["footholds"][..., 0], arrays["footholds"][..., 1])
     forces, tau, feet, com, failed = _frame_quantities(
         model, arrays["q"], arrays["v"], arrays["a"], arrays["forces"], arrays["contact"],
-        foot_ids, normals, mu, min_normal,
+        foot_ids, normals, mu, min_normal, tau_limits,
     )  # fmt: skip
     arrays["forces"] = forces
     return TrajectoryGrid(tau=tau, feet=feet, com=com, **arrays), failed
+
+
+def _force_path(knots: TrajectoryGrid, samples: NDArray | None, k: int, frac: float) -> NDArray:
+    """Forces ``[nf, 3]`` at fraction ``frac`` of interval ``k`` on a piecewise-linear path.
+
+    The path ``f_k → g_1 → … → g_m`` runs through the NLP's sample forces (the last at the
+    interval's end), or ``f_k → f_k+1`` without samples.
+    """
+    if samples is None or samples.shape[1] == 0:
+        nodes = np.stack([knots.forces[k], knots.forces[k + 1]])
+    else:
+        nodes = np.concatenate([knots.forces[k][None], samples[k]])
+    pos = frac * (len(nodes) - 1)
+    i = min(int(np.floor(pos)), len(nodes) - 2)
+    return (1 - (pos - i)) * nodes[i] + (pos - i) * nodes[i + 1]
+
+
+def dense_samples_per_interval(dynamics_samples: int, at_least: int = 10) -> int:
+    """Dense samples per interval: the smallest multiple of ``dynamics_samples`` ≥ ``at_least``."""
+    m = max(dynamics_samples, 1)
+    return m * -(-at_least // m)
 
 
 def make_trajectory(
@@ -140,9 +184,13 @@ def make_trajectory(
     mu: float,
     robot_spec: str,
     solver_stats: dict[str, Any],
-    dense_per_interval: int = 10,
+    dense_per_interval: int | None = None,
 ) -> Trajectory:
-    """Assemble the trajectory (knots from the NLP, dense copy by the same rule)."""
+    """Assemble the trajectory (knots from the NLP, dense copy by the same rule).
+
+    ``dense_per_interval`` defaults to :func:`dense_samples_per_interval` of the NLP's
+    ``dynamics_samples`` (so every NLP sample is a dense sample).
+    """
     knots = TrajectoryGrid(
         t=schedule.t,
         q=decoded["q"],
@@ -155,9 +203,11 @@ def make_trajectory(
         com=decoded["com"],
         footholds=schedule.footholds,
     )
+    per = dense_per_interval or dense_samples_per_interval(options.dynamics_samples)
     return assemble_trajectory(
-        robot, knots, terrain, mu, robot_spec, trajectory_settings(options), solver_stats,
-        dense_per_interval,
+        robot, knots, terrain, mu, robot_spec, trajectory_settings(options), solver_stats, per,
+        sample_forces=decoded.get("sample_forces"),
+        tau_limits=np.asarray(robot.tau_max) * options.tau_scale,
     )  # fmt: skip
 
 
@@ -191,11 +241,20 @@ def assemble_trajectory(
     settings: dict[str, Any],
     solver_stats: dict[str, Any],
     dense_per_interval: int = 10,
+    *,
+    sample_forces: NDArray | None = None,
+    tau_limits: NDArray | None = None,
 ) -> Trajectory:
-    """A :class:`Trajectory` of ``knots`` with its dense copy made by the file's own rule."""
+    """A :class:`Trajectory` of ``knots`` with its dense copy made by the file's own rule.
+
+    ``sample_forces`` and ``tau_limits``: see :func:`dense_grid`.
+    """
     # between knots only unilateral contact is asked (f_n >= 0): the NLP's minimum normal force
     # is a margin at its knots; the dense forces need only be physically realisable
-    dense, failed = dense_grid(robot, knots, dense_per_interval, terrain, mu, 0.0)
+    dense, failed = dense_grid(
+        robot, knots, dense_per_interval, terrain, mu, 0.0, sample_forces=sample_forces,
+        tau_limits=tau_limits,
+    )  # fmt: skip
     return Trajectory(
         knots=knots,
         dense=dense,

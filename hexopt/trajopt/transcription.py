@@ -44,7 +44,8 @@ class WalkingNLP:
         lbg, ubg: Constraint bounds.
         rows: One :class:`RowInfo` per constraint row; var_rows: one per variable.
         outputs: Function ``w -> (q [nq,N], v, a, forces [3nf,N] N, tau [nj,N], feet [3nf,N],
-            com [3,N], cost terms)``.
+            com [3,N], cost terms, sample forces [3nf m, N] N)`` (the forces at the ``m``
+            dynamics samples of the interval each knot starts, sample major).
         q_ref: ``[N, nq]`` chart references.
         cost_names: Names of the cost terms, in ``outputs`` order.
         stage_size: Variables per knot.
@@ -201,6 +202,7 @@ def _outputs_function(
     )  # fmt: skip
     n = guess.q.shape[0]
     forces = W[3 * nv : 3 * nv + 3 * nf, :]
+    sample_forces = W[3 * nv + 3 * nf :, :]
     Q, TAU, FEET, COM = per_knot.map(n)(
         ca.DM(guess.q.T), W[:nv, :], W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces
     )
@@ -208,5 +210,5 @@ def _outputs_function(
         "outputs",
         [w],
         [Q, W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces * weight, TAU, FEET, COM,
-         cost_vector],
+         cost_vector, sample_forces * weight],
     )  # fmt: skip

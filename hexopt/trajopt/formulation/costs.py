@@ -104,10 +104,18 @@ class SwingTracking(Cost):
 
 
 class ForceRate(Cost):
-    """Change of the contact forces over an interval, ``(f_{k+1} − f_k) / √Δt`` [m·g/√s]."""
+    r"""Change of the contact forces over an interval [m·g/√s].
+
+    Along the path ``f_k → g_1 → … → g_m → f_{k+1}`` through the dynamics samples
+    (:mod:`~hexopt.trajopt.formulation.samples`), each step over ``Δt/m``:
+    :math:`\sum_j \lVert g_j - g_{j-1} \rVert^2 / (\Delta t / m)`; without samples
+    ``||f_{k+1} − f_k||² / Δt``. A linear path costs the same whatever ``m``.
+    """
 
     name = "force_rate"
 
     def unweighted(self, x: IntervalQuantities) -> Any:
-        """Force differences over the root of the interval length."""
-        return (x.f1 - x.f0) / ca.sqrt(x.dt)
+        """Successive force differences over the root of their step."""
+        path = [x.f0, *x.g0, x.f1]
+        step = x.dt / max(len(x.g0), 1)
+        return ca.vertcat(*[(b - a) / ca.sqrt(step) for a, b in zip(path, path[1:])])

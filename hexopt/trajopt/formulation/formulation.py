@@ -53,6 +53,13 @@ from hexopt.trajopt.formulation.dynamics import DynamicsBase, TorqueLimits
 from hexopt.trajopt.formulation.integration import IntegrationQ, IntegrationV
 from hexopt.trajopt.formulation.parameters import INTERVAL_LENGTH, Q_REF, Q_REF_END, Q_REF_START
 from hexopt.trajopt.formulation.quantities import Ground, IntervalQuantities, KnotQuantities
+from hexopt.trajopt.formulation.samples import (
+    SampledDynamicsBase,
+    SampledFrictionCone,
+    SampledTorqueLimits,
+    SampleForceZero,
+    sample_force_guess,
+)
 from hexopt.trajopt.formulation.support import SupportPolygon
 from hexopt.trajopt.formulation.swing import IntervalSwingClearance, StepHeight, SwingClearance
 from hexopt.trajopt.formulation.term import (
@@ -67,7 +74,7 @@ from hexopt.trajopt.options import TrajoptOptions
 
 #: ``(row in the stage function's output, lower, upper, name)`` of one applied row.
 Row = tuple[int, float, float, RowInfo]
-COMPONENTS = ("delta", "v", "a", "f")
+COMPONENTS = ("delta", "v", "a", "f", "g")
 
 
 def _collect(first: Sequence[Parameter], terms: Sequence[Constraint | Cost]) -> list[Parameter]:
@@ -102,14 +109,16 @@ class WalkingFormulation:
 
     def __init__(self, robot: Any, options: TrajoptOptions) -> None:
         self.robot, self.options = robot, options
-        self.dims = Dims(robot.nq, robot.nv, robot.nj, len(robot.leg_names))
+        m = options.dynamics_samples
+        self.dims = Dims(robot.nq, robot.nv, robot.nj, len(robot.leg_names), m)
+        pyramid = options.friction == "pyramid"
         self.knot_constraints: tuple[Constraint, ...] = (
             DynamicsBase(),
             TorqueLimits(),
             StancePosition(),
             StanceVelocity(),
             MinNormalForce(),
-            FrictionCone(options.friction == "pyramid"),
+            FrictionCone(pyramid),
             SupportPolygon(),
             SwingClearance(),
             StepHeight(),
@@ -118,6 +127,9 @@ class WalkingFormulation:
             IntegrationQ(),
             IntegrationV(),
             IntervalSwingClearance(options.swing_samples),
+            SampledDynamicsBase(m),
+            SampledTorqueLimits(m),
+            SampledFrictionCone(m, pyramid),
         )
         knot_costs = (Torque, JointVelocity, Acceleration, Posture, BodyLevel, BodyTracking,
                       StanceVelocityCost, SwingTracking)  # fmt: skip
@@ -130,6 +142,7 @@ class WalkingFormulation:
             RestAtEnds(),
             StillAtEnd(),
             SwingForceZero(),
+            SampleForceZero(m),
         )
         self.knot_parameters = _collect((Q_REF,), [*self.knot_constraints, *self.knot_costs])
         self.interval_parameters = _collect(
@@ -261,7 +274,13 @@ class WalkingFormulation:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], list[RowInfo]]:
         """``(lbw, ubw, w0, names)`` of every variable, knot by knot."""
         d, guess = self.dims, data.guess
-        sizes = {"delta": d.nv, "v": d.nv, "a": d.nv, "f": 3 * d.nf}
+        sizes = {
+            "delta": d.nv,
+            "v": d.nv,
+            "a": d.nv,
+            "f": 3 * d.nf,
+            "g": 3 * d.nf * d.force_samples,
+        }
         lo_all, hi_all, x_all, info = [], [], [], []
         for k in range(data.schedule.n):
             t = float(data.schedule.t[k])
@@ -281,9 +300,9 @@ class WalkingFormulation:
                 for j in np.flatnonzero(sets):
                     names[c][j] = RowInfo(bound.name, k, t, box.names[j], bound.scale,
                                           bound.unit, bound.relaxation)  # fmt: skip
-            x0 = np.r_[
-                np.zeros(d.nv), guess.v[k], guess.a[k], guess.forces[k].ravel() / data.weight
-            ]
+            forces = guess.forces[k].ravel() / data.weight
+            samples = sample_force_guess(data, k, d.force_samples)
+            x0 = np.r_[np.zeros(d.nv), guess.v[k], guess.a[k], forces, samples]
             lo_k = np.concatenate([lo[c] for c in COMPONENTS])
             hi_k = np.concatenate([hi[c] for c in COMPONENTS])
             lo_all.append(lo_k)

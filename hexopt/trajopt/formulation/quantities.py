@@ -132,6 +132,7 @@ class IntervalQuantities:
         self.robot, self.twin, self.ground, self.dims = robot, twin, ground, dims
         self.w0, self.w1, self.p, self.t = w0, w1, p, t
         self.swing_samples = swing_samples
+        self._states: dict[float, tuple[Any, Any]] = {}
         self.delta0, self.v0, self.a0, self.f0, self.g0 = split_stage(w0, dims)
         self.delta1, self.v1, self.a1, self.f1, _ = split_stage(w1, dims)
 
@@ -150,27 +151,46 @@ class IntervalQuantities:
         """Configuration at knot ``k``."""
         return from_chart(self.p["q_ref_0"], self.delta0)
 
-    def state_at(self, s: Any) -> tuple[Any, Any]:
-        """``(q, v)`` a time ``s`` into the interval by the integration rule."""
-        return (
-            self.twin.integrate(self.q0, self.v0 * s + 0.5 * self.a0 * s * s),
-            self.v0 + self.a0 * s,
-        )
+    def state_at(self, fraction: float) -> tuple[Any, Any]:
+        """``(q, v)`` at ``s = fraction · Δt`` into the interval by the integration rule."""
+        if fraction not in self._states:
+            s = self.dt * fraction
+            self._states[fraction] = (
+                self.twin.integrate(self.q0, self.v0 * s + 0.5 * self.a0 * s * s),
+                self.v0 + self.a0 * s,
+            )
+        return self._states[fraction]
 
     @cached_property
     def integration_q(self) -> Any:
         """``δ_{k+1}`` minus the chart of ``integrate(q_k, v_k Δt + a_k Δt²/2)``."""
-        q1 = self.state_at(self.dt)[0]
-        return self.delta1 - to_chart(self.p["q_ref_1"], q1)
+        return self.delta1 - to_chart(self.p["q_ref_1"], self.state_at(1.0)[0])
+
+    @cached_property
+    def sample_dynamics(self) -> list[Any]:
+        """``RNEA(q_s, v_s, a_k) − Σ J(q_s)ᵀ g_j`` at the dynamics samples ``s = Δt·j/m``.
+
+        ``g_j`` are the interval's sample forces [m·g] (the last sample is the interval's end,
+        with the interval's acceleration).
+        """
+        m, nf = len(self.g0), self.dims.nf
+        out = []
+        for j, g in enumerate(self.g0, start=1):
+            q, v = self.state_at(j / m)
+            out.append(self.twin.rnea(q, v, self.a0, ca.reshape(g * self.weight, 3, nf)))
+        return out
+
+    def along(self, name: str, forces: Any) -> Any:
+        """``[nf]`` components of ``forces [3 nf]`` along the per-foot directions ``p[name]``."""
+        d = self.p[name]
+        return ca.vertcat(*[ca.dot(d[3 * i : 3 * i + 3], forces[3 * i : 3 * i + 3])
+                            for i in range(self.dims.nf)])  # fmt: skip
 
     @cached_property
     def swing_sample_feet(self) -> list[Any]:
         """Foot positions ``[3, nf]`` at the clearance samples ``Δt·j/(m+1)``, ``j = 1…m``."""
         m = self.swing_samples
-        return [
-            self.twin.foot_positions(self.state_at(self.dt * (j + 1) / (m + 1))[0])
-            for j in range(m)
-        ]
+        return [self.twin.foot_positions(self.state_at((j + 1) / (m + 1))[0]) for j in range(m)]
 
     def swing_sample_heights(self) -> list[Any]:
         """Foot height above the terrain at each clearance sample, sample major then foot."""
