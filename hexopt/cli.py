@@ -2,7 +2,10 @@
 
 Each stage registers its sub-commands from a module of :mod:`hexopt.commands`: a module there
 defines ``register(subparsers)``, adding parsers whose ``func(args) -> int`` runs the command.
-:class:`~hexopt.errors.HexoptError` becomes one line on stderr and a non-zero exit.
+A command is a thin layer over the library (:mod:`hexopt.api`): it parses options, calls the
+library and prints. :class:`~hexopt.errors.HexoptError` becomes one line on stderr and the exit
+status :func:`exit_code` gives its type; the statuses are defined in
+:mod:`hexopt.commands._exit_codes` and nowhere else.
 """
 
 from __future__ import annotations
@@ -15,7 +18,10 @@ from collections.abc import Sequence
 
 import hexopt.commands
 from hexopt import __version__
+from hexopt.commands._exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, exit_code
 from hexopt.errors import HexoptError
+
+__all__ = ["build_parser", "exit_code", "main"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,17 +46,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
-        return 2
+        return EXIT_BAD_INPUT
     try:
         return int(args.func(args) or 0)
     except HexoptError as error:
         print(f"hexopt: error: {error.message}", file=sys.stderr)
         if error.hint:
             print(f"hexopt: hint: {error.hint}", file=sys.stderr)
-        return error.exit_code
+        return exit_code(error)
     except KeyboardInterrupt:
         print("hexopt: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

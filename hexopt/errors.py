@@ -1,12 +1,14 @@
 """Errors owned by hexopt.
 
 Every error a user can cause derives from :class:`HexoptError`. Each carries the offending data
-as attributes and a ``hint`` saying how to fix it; the CLI prints ``message`` and ``hint`` on one
-line each and exits non-zero, without a traceback.
+as attributes and a ``hint`` saying how to fix it. Errors carry no exit codes: the command line
+(:mod:`hexopt.cli`) maps each type to one and prints ``message`` and ``hint`` on one line each,
+without a traceback.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,8 +20,6 @@ class HexoptError(Exception):
         message: What went wrong, naming the offending input.
         hint: How to fix it (optional).
     """
-
-    exit_code: int = 2
 
     def __init__(self, message: str, *, hint: str | None = None) -> None:
         super().__init__(message)
@@ -133,13 +133,16 @@ class ModelMismatchError(HexoptError):
 
 
 class PlanningError(HexoptError):
-    """The footstep search found no plan (unreachable goal, terrain too rough)."""
+    """The footstep search found no plan (unreachable goal, terrain too rough).
 
-    exit_code = 3
+    ``furthest`` is the search's furthest state; ``draw_failure(folder)``, when the pipeline
+    sets it, draws that state into ``folder/search_failed.png`` and returns the path.
+    """
 
     def __init__(self, message: str, *, furthest: Any = None, hint: str | None = None) -> None:
         super().__init__(message, hint=hint)
         self.furthest = furthest
+        self.draw_failure: Callable[[Path], Path] | None = None
 
 
 class SolverNotFoundError(HexoptError):
@@ -157,8 +160,6 @@ class SolverNotFoundError(HexoptError):
 class NotConvergedError(HexoptError):
     """The trajectory NLP did not converge; ``result`` holds status and violated constraints."""
 
-    exit_code = 4
-
     def __init__(self, message: str, *, result: Any = None, hint: str | None = None) -> None:
         super().__init__(message, hint=hint)
         self.result = result
@@ -167,8 +168,6 @@ class NotConvergedError(HexoptError):
 class VerificationError(HexoptError):
     """A trajectory failed an independent verification check; ``report`` holds every check."""
 
-    exit_code = 5
-
     def __init__(self, message: str, *, report: Any = None, hint: str | None = None) -> None:
         super().__init__(message, hint=hint)
         self.report = report
@@ -176,8 +175,6 @@ class VerificationError(HexoptError):
 
 class SimulationFailedError(HexoptError):
     """A trajectory replayed in MuJoCo fell or left the bounds it must walk within."""
-
-    exit_code = 6
 
     def __init__(self, message: str, *, metrics: Any = None, hint: str | None = None) -> None:
         super().__init__(message, hint=hint)

@@ -76,7 +76,7 @@ def test_problem_reference_lists_every_key(site):
     """Every section, option field, cost weight and terrain generator parameter is documented."""
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.gait.options import GaitOptions
-    from hexopt.io.problem import SECTIONS, TOP_KEYS
+    from hexopt.pipeline.problem import SECTIONS, TOP_KEYS
     from hexopt.terrain import terrain_names, terrain_parameters
     from hexopt.terrain.registry import FILE_KEYS
     from hexopt.trajopt.options import CostWeights, TrajoptOptions

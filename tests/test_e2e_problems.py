@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexopt.io.problem import load_problem
 from hexopt.paths import problems_dir
+from hexopt.pipeline.problem import load_problem
 
 PROBLEMS = sorted(problems_dir().glob("*.toml"))
 #: The default problem runs through the command line, with every picture, in test_e2e_cli.

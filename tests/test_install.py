@@ -102,7 +102,7 @@ def test_wheel_install_loads_the_robot_and_the_default_problem(installed, tmp_pa
     info = run(installed, "-m", "hexopt", "robot", "info", "snake_monster", cwd=tmp_path)
     assert "snake_monster" in info and "18" in info
     code = (
-        "from hexopt.io.problem import load_problem; from hexopt.paths import problems_dir; "
+        "from hexopt.pipeline.problem import load_problem; from hexopt.paths import problems_dir; "
         "p = load_problem(problems_dir() / 'default.toml'); print(p.name, p.build_terrain().shape)"
     )
     assert run(installed, "-c", code, cwd=tmp_path).startswith("default ")

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from hexopt.errors import ConfigError, OutputError, TerrainError
-from hexopt.io.problem import load_problem
 from hexopt.paths import problems_dir
 from hexopt.pipeline import (
     OUTPUT_FILES,
@@ -20,6 +19,7 @@ from hexopt.pipeline import (
     publish,
     staging_dir,
 )
+from hexopt.pipeline.problem import load_problem
 from hexopt.terrain import HeightMap, save_terrain
 
 

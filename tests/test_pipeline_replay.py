@@ -8,15 +8,12 @@ import numpy as np
 import pytest
 
 from hexopt.errors import TerrainError
-from hexopt.io.trajectory_file import write_trajectory
 from hexopt.pipeline.replay_stage import (
     VERDICTS,
-    ReplayOutcome,
     check_replay_possible,
-    replay_stage,
+    replay_in_memory,
     replay_verdict,
 )
-from hexopt.pipeline.run import PipelineResult
 from hexopt.robot import load_robot
 from hexopt.terrain import HeightMap, make_terrain
 from hexopt.trajopt.standard_plans import tripod_walk_plan
@@ -28,16 +25,18 @@ def robot():
     return load_robot("snake_monster")
 
 
-def test_replay_stage_writes_the_replay_files(robot, tmp_path):
-    """The stage replays the written file and leaves replay.npz/json/png beside it."""
+def test_replay_stage_runs_in_memory_then_writes_the_replay_files(robot, tmp_path):
+    """The stage replays in memory, writing nothing; write() leaves replay.npz/json/png."""
     standing = standing_trajectory(robot, make_terrain("flat", length=1.0, width=1.0))
-    path = write_trajectory(tmp_path / "trajectory.npz", standing)
-    outcome = replay_stage(path, robot, tmp_path, video=False, progress=False)
+    outcome = replay_in_memory(standing, robot)
     assert outcome.walks and outcome.failures == ()
-    assert set(outcome.files) == {"replay.npz", "replay.json", "replay.png"}
+    assert list(tmp_path.iterdir()) == []
+    files = outcome.write(tmp_path, video=False)
+    assert set(files.files) == {"replay.npz", "replay.json", "replay.png"} and files.video is None
     assert json.loads((tmp_path / "replay.json").read_text())["walks"] is True
-    entry = outcome.to_dict()
+    entry = outcome.to_dict(files)
     assert entry["controller"] == "ff+pd" and entry["fell"] is False
+    assert entry["files"] == sorted(files.files)
 
 
 def test_verdicts_tell_walking_from_failing_in_simulation():
@@ -47,15 +46,6 @@ def test_verdicts_tell_walking_from_failing_in_simulation():
     assert replay_verdict("verified", None) == "verified"
     assert replay_verdict("verification-failed", True) == "verification-failed"
     assert VERDICTS["verified-fails-in-simulation"].startswith("FAILED")
-
-
-def test_failing_replay_makes_the_run_not_ok():
-    """A converged, verified run whose replay fell is not ok and says so."""
-    fell = ReplayOutcome({"walks": False}, None, (), ("fell at t = 1.20 s",))
-    result = PipelineResult(None, None, (), (), True, True, {}, replay=fell)  # type: ignore[arg-type]
-    assert result.verdict == "verified-fails-in-simulation" and not result.ok
-    walked = PipelineResult(None, None, (), (), True, True, {}, replay=None)  # type: ignore[arg-type]
-    assert walked.verdict == "verified" and walked.ok
 
 
 def test_twisted_terrain_at_a_foothold_stops_the_run_before_the_nlp(robot):

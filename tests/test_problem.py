@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hexopt.errors import InputFileError, ProblemFileError
-from hexopt.io.problem import load_problem
 from hexopt.paths import problems_dir
+from hexopt.pipeline.problem import load_problem
 from hexopt.terrain import make_terrain, save_terrain
 
 SHIPPED = sorted(problems_dir().glob("*.toml"))

@@ -5,6 +5,7 @@ import pytest
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
+from hexopt.cli import exit_code
 from hexopt.errors import PlanningError
 from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
 from hexopt.footsteps.crossings import bridged_trench, exact_cost, random_crossing, trench
@@ -156,7 +157,7 @@ def test_impossible_goal_is_reported_not_looped(robot, geom):
     assert isinstance(failure, SearchFailure) and failure.furthest is not None
     assert failure.furthest.body[0] < 0.6 and failure.stats.nodes_expanded < 400
     assert "furthest state" in info.value.message and info.value.hint
-    assert info.value.exit_code != 0
+    assert exit_code(info.value) == 3  # hexopt plan's exit status for no plan
 
 
 def test_goal_off_the_map(robot, geom):
@@ -240,7 +241,7 @@ def test_swing_arcs_clear_a_wall(robot, geom):
 
 
 def plan_problem(path, robot, cost_of):
-    from hexopt.io.problem import load_problem
+    from hexopt.pipeline.problem import load_problem
 
     problem = load_problem(path)
     hm = problem.build_terrain()
@@ -273,7 +274,7 @@ def test_shipped_problems_plan_without_their_tuned_stride(robot, path):
     also plan at the default stride, the search stretching the steps it needs."""
     from dataclasses import replace
 
-    from hexopt.io.problem import load_problem
+    from hexopt.pipeline.problem import load_problem
 
     assert TUNED, "no shipped problem tunes the stride"
     problem = load_problem(path)
@@ -293,8 +294,8 @@ def test_shipped_problems_plan_without_their_tuned_stride(robot, path):
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_shipped_problems_plan_with_the_learned_cost_map(robot, path):
     """Every shipped problem plans with the cost map its file asks for, checks included."""
-    from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
+    from hexopt.pipeline.problem import load_problem
 
     model = load_problem(path).costmap_model
 

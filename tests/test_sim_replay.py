@@ -11,11 +11,11 @@ import pytest
 from hexopt.cli import main
 from hexopt.errors import RobotModelError
 from hexopt.io.trajectory_file import load_trajectory, write_trajectory
+from hexopt.pipeline.trajectory import optimize_to_folder
 from hexopt.robot import load_robot
 from hexopt.sim.replay import replay_trajectory
 from hexopt.terrain import HeightMap, make_terrain
 from hexopt.trajopt.options import TrajoptOptions
-from hexopt.trajopt.run import optimize_to_files
 from hexopt.trajopt.standard_plans import tripod_walk_plan
 from hexopt.trajopt.static import standing_trajectory
 
@@ -38,8 +38,8 @@ def walk_file(tmp_path_factory, robot):
     flat = make_terrain("flat", length=1.5, width=1.2)
     plan = tripod_walk_plan(robot, flat, n_steps=2, step_length=0.08)
     out = tmp_path_factory.mktemp("walk")
-    files = optimize_to_files(plan, flat, robot, TrajoptOptions(knots_per_phase=4), out)
-    assert files.result.converged and files.verification.passed
+    files = optimize_to_folder(plan, flat, robot, TrajoptOptions(knots_per_phase=4), out)
+    assert files.outcome.passed
     return files.trajectory_path
 
 

@@ -5,12 +5,12 @@ import pytest
 
 from hexopt.cli import main
 from hexopt.io.trajectory_file import load_trajectory
+from hexopt.pipeline.trajectory import optimize_to_folder
 from hexopt.robot import load_robot
 from hexopt.terrain import save_terrain
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
-from hexopt.trajopt.run import optimize_to_files
 from hexopt.trajopt.standard_plans import tripod_walk_plan
 from hexopt.verify import verify_trajectory
 
@@ -35,24 +35,26 @@ def plan(robot, flat):
 @pytest.fixture(scope="module")
 def walk(tmp_path_factory, robot, flat, plan):
     out = tmp_path_factory.mktemp("walk")
-    return optimize_to_files(plan, flat, robot, FAST, out)
+    return optimize_to_folder(plan, flat, robot, FAST, out)
 
 
 def test_flat_tripod_walk_converges_and_passes_every_check(walk):
     """A 2-step flat tripod walk converges and its WRITTEN file passes every verification check."""
-    assert walk.result.converged, walk.result.summary()
-    assert walk.verification.passed, walk.verification.format_table()
+    assert walk.outcome.result.converged, walk.outcome.result.summary()
+    assert walk.outcome.verification.passed, walk.outcome.verification.format_table()
     assert walk.trajectory_path.name == "trajectory.npz"
     report = json.loads(walk.report_path.read_text())
-    assert report["passed"] and report["solver"]["status"] == walk.result.status
+    assert report["passed"] and report["solver"]["status"] == walk.outcome.result.status
+    assert report["trajectory"] == "trajectory.npz"
     assert {c["name"] for c in report["verification"]["checks"]} >= {
         "base_wrench_residual",
         "force_qp_residual",
         "swing_clearance",
         "stance_drift",
     }
-    for stage in ("build", "setup", "solve", "verify"):
-        assert report["times"][stage] >= 0.0
+    for stage in ("build", "setup", "solve"):
+        assert report["solver"]["times"][stage] >= 0.0
+    assert [s["name"] for s in report["stages"]] == ["trajectory NLP", "verification"]
 
 
 def test_walk_follows_the_plan(walk, plan):
@@ -70,9 +72,9 @@ def test_walk_follows_the_plan(walk, plan):
 
 def test_cost_terms_are_reported_and_sum_to_the_objective(walk):
     """Every documented cost term is reported and their sum is the objective."""
-    terms = walk.result.cost_terms
+    terms = walk.outcome.result.cost_terms
     assert set(terms) >= {"torque", "force_rate", "joint_velocity", "posture", "body_level"}
-    assert sum(terms.values()) == pytest.approx(walk.result.objective, rel=1e-6)
+    assert sum(terms.values()) == pytest.approx(walk.outcome.result.objective, rel=1e-6)
 
 
 def test_scaled_forces_in_the_file_are_caught(walk):
@@ -130,7 +132,7 @@ def test_cli_optimize_then_verify(tmp_path, robot, flat):
 
 
 def test_cli_failure_writes_no_success_file(tmp_path, robot, flat):
-    """A non-converging solve exits 4 and leaves only trajectory.FAILED.npz + report.json."""
+    """A non-converging solve exits 4 and leaves only trajectory.rejected.npz + report.json."""
     plan = tripod_walk_plan(robot, flat, n_steps=1, step_length=0.06)
     save_terrain(flat, tmp_path / "terrain.npz")
     plan = plan.__class__(**{**plan.__dict__, "terrain": "terrain.npz"})
@@ -140,7 +142,7 @@ def test_cli_failure_writes_no_success_file(tmp_path, robot, flat):
                  "--knots-per-phase", "3", "--max-iter", "3", "--no-diagnose"])  # fmt: skip
     assert code == 4
     assert not (out / "trajectory.npz").exists()
-    assert (out / "trajectory.FAILED.npz").is_file()
+    assert (out / "trajectory.rejected.npz").is_file()
     assert json.loads((out / "report.json").read_text())["passed"] is False
 
 
@@ -151,7 +153,9 @@ def test_rough_terrain_walk_passes_every_check(tmp_path, robot, name):
     params = {"length": 2.0, "width": 1.2, "seed": 1, "flat_start": 0.1}
     terrain = make_terrain(name, **params)
     plan = tripod_walk_plan(robot, terrain, n_steps=4, step_length=0.1)
-    outcome = optimize_to_files(plan, terrain, robot, TrajoptOptions(knots_per_phase=4), tmp_path)
+    outcome = optimize_to_folder(
+        plan, terrain, robot, TrajoptOptions(knots_per_phase=4), tmp_path
+    ).outcome
     assert outcome.result.converged, outcome.result.summary()
     assert outcome.verification.passed, outcome.verification.format_table()
 
@@ -182,7 +186,7 @@ def test_solve_time_splits_into_nlp_functions_and_solver(walk):
     """The report splits IPOPT's solve time into CasADi function evaluations and the rest."""
     from hexopt.pipeline.report import _solve_split, solver_facts
 
-    facts = solver_facts(walk.result)
+    facts = solver_facts(walk.outcome.result)
     assert 0.0 < facts["function_time"] < facts["solve_time"]
     assert facts["function_time"] + facts["solver_time"] == pytest.approx(facts["solve_time"])
     assert "s NLP functions" in _solve_split(facts)

@@ -18,7 +18,7 @@ from hexopt.trajopt.standard_plans import tripod_walk_plan
 
 
 def test_optimize_writes_failed_file_and_exits_5(tmp_path, capsys):
-    """``hexopt optimize``: trajectory.FAILED.npz (no trajectory.npz), report.json with the
+    """``hexopt optimize``: trajectory.rejected.npz (no trajectory.npz), report.json with the
     failed check, exit 5 and an error line naming the check."""
     robot = load_robot("snake_monster")
     terrain = make_terrain("flat", length=1.0, width=1.0)
@@ -32,11 +32,11 @@ def test_optimize_writes_failed_file_and_exits_5(tmp_path, capsys):
     )
     captured = capsys.readouterr()
     assert code == 5, captured.err
-    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.FAILED.npz"]
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.rejected.npz"]
     report = json.loads((out / "report.json").read_text())
     assert report["passed"] is False
     assert report["solver"]["converged"] is True
-    assert report["trajectory"] == "trajectory.FAILED.npz"
+    assert report["trajectory"] == "trajectory.rejected.npz"
     failed = [c["name"] for c in report["verification"]["checks"] if not c["passed"]]
     assert failed == ["dense_torque_limits"]
     assert "failed verification: dense_torque_limits" in captured.err

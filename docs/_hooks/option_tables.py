@@ -77,8 +77,8 @@ def terrains_table() -> str:
 
 def problems_table() -> str:
     """Markdown table of the shipped problem files: what each one is and what it asks."""
-    from hexopt.io.problem import load_problem
     from hexopt.paths import problems_dir
+    from hexopt.pipeline.problem import load_problem
 
     rows = [
         "| problem | what it is | terrain | start → goal [m] | gait |",

@@ -47,9 +47,9 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.errors import PlanningError
     from hexopt.footsteps.plot import plot_failure, plot_plan
     from hexopt.io.atomic import ensure_output_dir
-    from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
     from hexopt.pipeline import customise_problem
+    from hexopt.pipeline.problem import load_problem
     from hexopt.progress import progress_bar
     from hexopt.robot import load_robot
     from hexopt.terrain import save_terrain

@@ -1,7 +1,8 @@
 """``hexopt optimize PLAN.json --out DIR``: whole-body trajectory NLP, then verification.
 
-Writes ``DIR/trajectory.npz`` only when the solver converged and the written file passed every
-verification check, otherwise ``DIR/trajectory.FAILED.npz``; ``DIR/report.json`` always. Exit
+Writes ``DIR/trajectory.npz`` only when the solver converged and the file's content passed every
+verification check, otherwise ``DIR/trajectory.rejected.npz``; ``DIR/report.json`` always (the
+same path and report format as ``hexopt plan``: :mod:`hexopt.pipeline.trajectory`). Exit
 status: 0 success, 2 bad input, 4 not converged, 5 verification failed.
 """
 
@@ -79,37 +80,41 @@ def _terrain(args: argparse.Namespace, plan_terrain: str):  # noqa: ANN202 - Hei
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``hexopt optimize``."""
+    """Run ``hexopt optimize``: the one optimise → verify → write path of ``hexopt plan``."""
     from hexopt.footsteps.plan import FootstepPlan
     from hexopt.pipeline.plausibility import check_heights
+    from hexopt.pipeline.trajectory import optimize_to_folder
     from hexopt.robot import load_robot
-    from hexopt.trajopt.run import optimize_to_files
 
     options = _options(args)
     plan = FootstepPlan.load(args.plan)
     terrain = _terrain(args, plan.terrain)
     robot = load_robot(plan.robot)
     check_heights(terrain, robot)
-    outcome = optimize_to_files(plan, terrain, robot, options, args.out)
+    written = optimize_to_folder(plan, terrain, robot, options, args.out)
+    outcome, trajectory_path, report_path = (
+        written.outcome,
+        written.trajectory_path,
+        written.report_path,
+    )
     result = outcome.result
     print(result.summary())
     for violation in result.violations:
         print(f"  violated: {violation}")
     print(outcome.verification.format_table())
-    print(f"wrote {outcome.trajectory_path} and {outcome.report_path}")
+    print(f"wrote {trajectory_path} and {report_path}")
     sys.stdout.flush()
     if not result.converged:
         raise NotConvergedError(
             f"the trajectory NLP did not converge ({result.status})",
             result=result,
-            hint=f"see {outcome.report_path}; the unconverged trajectory is "
-            f"{outcome.trajectory_path.name}",
+            hint=f"see {report_path}; the unconverged trajectory is {trajectory_path.name}",
         )
     if not outcome.verification.passed:
         failed = ", ".join(c.name for c in outcome.verification.failed)
         raise VerificationError(
             f"the trajectory failed verification: {failed}",
             report=outcome.verification,
-            hint=f"see {outcome.report_path}",
+            hint=f"see {report_path}",
         )
     return 0

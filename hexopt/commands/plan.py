@@ -9,9 +9,11 @@ verified trajectory fails in simulation (the MuJoCo replay fell or left its boun
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from hexopt.errors import NotConvergedError, SimulationFailedError, VerificationError
+from hexopt.commands._exit_codes import VERDICT_CODES
+from hexopt.errors import PlanningError
 from hexopt.terrain.arguments import add_terrain_file_options
 
 
@@ -50,27 +52,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``hexopt plan``; returns the exit status."""
-    from hexopt.io.problem import load_problem
+    """Run ``hexopt plan``: :func:`hexopt.plan`, then :meth:`~hexopt.PlanResult.write`."""
+    import hexopt
     from hexopt.paths import problems_dir
-    from hexopt.pipeline import customise_problem, format_summary, run_problem
+    from hexopt.pipeline import customise_problem, format_summary, prepare_output
     from hexopt.terrain.arguments import terrain_file_options
 
     path = args.problem if args.problem is not None else problems_dir() / "default.toml"
-    options = terrain_file_options(args)
     problem = customise_problem(
-        load_problem(path),
+        hexopt.load_problem(path),
         terrain_file=args.terrain,
-        terrain_options=options,
+        terrain_options=terrain_file_options(args),
         goal=args.goal,
         out_dir=args.out,
     )
-    result = run_problem(
-        problem, pictures=args.pictures, progress=not args.quiet, replay=not args.no_replay
-    )
-    print(format_summary(result))
-    if result.ok:
-        return 0
-    if result.verdict == "verified-fails-in-simulation":
-        return SimulationFailedError.exit_code
-    return NotConvergedError.exit_code if not result.converged else VerificationError.exit_code
+    out_dir = prepare_output(problem.output_dir)  # before any work, creating nothing
+    try:
+        result = hexopt.plan(
+            problem, replay=not args.no_replay, progress=not args.quiet, echo=_stderr
+        )
+    except PlanningError as error:
+        if error.draw_failure is not None:
+            picture = error.draw_failure(out_dir)
+            error.hint = f"{error.hint}; furthest state drawn in {picture}"
+        raise
+    written = result.write(out_dir, pictures=args.pictures, progress=not args.quiet, echo=_stderr)
+    print(format_summary(result, written))
+    return VERDICT_CODES[result.verdict]
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)

@@ -12,6 +12,7 @@ import argparse
 import math
 from pathlib import Path
 
+from hexopt.commands._exit_codes import VERDICT_CODES
 from hexopt.sim.controller import CONTROLLERS
 
 
@@ -63,7 +64,6 @@ def format_replay(metrics: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hexopt replay``; returns the exit status."""
-    from hexopt.errors import SimulationFailedError
     from hexopt.io.trajectory_file import load_trajectory
     from hexopt.robot import load_robot
     from hexopt.sim.replay import check_robot_matches, replay_model, replay_trajectory
@@ -80,6 +80,6 @@ def run(args: argparse.Namespace) -> int:
     names, summary = write_replay(out, result, trajectory, sim, video=not args.no_video)
     print(format_replay(summary))
     print(f"output     {out}/ ({', '.join(names)})")
-    if not result.metrics.walks:
-        return SimulationFailedError.exit_code
-    return 0
+    return VERDICT_CODES[
+        "verified-walks" if result.metrics.walks else "verified-fails-in-simulation"
+    ]

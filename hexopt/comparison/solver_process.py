@@ -53,16 +53,16 @@ def plan_digest(plan: Any) -> str:
 
 def build_plan(problem_path: Path, out_dir: Path) -> tuple[Any, Any, Any, Any]:
     """Problem, terrain, robot and footstep plan of a problem file."""
-    from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
     from hexopt.pipeline.footsteps import plan_problem_footsteps
+    from hexopt.pipeline.problem import load_problem
     from hexopt.robot import load_robot
 
     problem = load_problem(problem_path)
     terrain = problem.build_terrain()
     robot = load_robot(problem.robot.spec)
     costmap = compute_costmap(terrain, model=problem.costmap_model)
-    plan = plan_problem_footsteps(problem, terrain, costmap, robot, False, out_dir)
+    plan = plan_problem_footsteps(problem, terrain, costmap, robot, False)
     return problem, terrain, robot, plan
 
 

@@ -8,6 +8,7 @@ and turn every failure into one :class:`~hexopt.errors.InputFileError` naming th
 
 from __future__ import annotations
 
+import io
 import zipfile
 import zlib
 from pathlib import Path
@@ -56,6 +57,23 @@ def read_npz(path: str | Path, what: str) -> dict[str, NDArray]:
     try:
         with np.load(file, allow_pickle=False) as data:
             return {key: np.asarray(data[key]) for key in data.files}
+    except _READ_ERRORS as exc:
+        raise _corrupt(file, what, exc) from exc
+
+
+def read_npz_bytes(data: bytes, source: str, what: str) -> dict[str, NDArray]:
+    """Read every array of the bytes of an ``.npz`` file (no pickles).
+
+    Raises:
+        InputFileError: not a zip archive, truncated or corrupt (naming ``source``).
+
+    """
+    file = Path(source)
+    if not any(data.startswith(m) for m in NPZ_MAGIC):
+        raise InputFileError(file, f"is not a numpy .npz file (it starts with {data[:8]!r})")
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
+            return {key: np.asarray(archive[key]) for key in archive.files}
     except _READ_ERRORS as exc:
         raise _corrupt(file, what, exc) from exc
 

@@ -5,6 +5,7 @@ A crash or an error half-way never leaves a half-written output behind.
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import tempfile
@@ -118,12 +119,19 @@ def write_json_atomic(path: str | Path, data: Any) -> Path:
 
 def write_npz_atomic(path: str | Path, **arrays: Any) -> Path:
     """Write ``arrays`` to a compressed ``.npz`` at ``path`` atomically."""
+    return write_bytes_atomic(path, npz_bytes(**arrays))
 
-    def write(tmp: Path) -> None:
-        with open(tmp, "wb") as stream:
-            np.savez_compressed(stream, **arrays)
 
-    return write_atomic(path, write)
+def npz_bytes(**arrays: Any) -> bytes:
+    """The bytes of a compressed ``.npz`` of ``arrays`` (what :func:`write_npz_atomic` writes)."""
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    return buffer.getvalue()
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically."""
+    return write_atomic(path, lambda tmp: tmp.write_bytes(data))
 
 
 def save_figure_atomic(figure: Any, path: str | Path, **savefig_kwargs: Any) -> Path:

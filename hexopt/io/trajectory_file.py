@@ -28,8 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import HexoptError, InputFileError
-from hexopt.io.arrays import read_npz
-from hexopt.io.atomic import write_npz_atomic
+from hexopt.io.arrays import read_npz, read_npz_bytes
+from hexopt.io.atomic import npz_bytes, write_npz_atomic
 from hexopt.terrain.heightmap import HeightMap
 
 TRAJECTORY_FORMAT = "hexopt-trajectory/1"
@@ -122,13 +122,8 @@ class Trajectory:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-def write_trajectory(path: str | Path, trajectory: Trajectory) -> Path:
-    """Write ``trajectory`` to ``path`` (``.npz``) atomically.
-
-    Raises:
-        OutputError: the folder does not exist or is not writable.
-
-    """
+def trajectory_arrays(trajectory: Trajectory) -> dict[str, Any]:
+    """The arrays of the file of ``trajectory``, by name (what :func:`write_trajectory` writes)."""
     arrays: dict[str, Any] = {"format": np.array(TRAJECTORY_FORMAT)}
     for name in _GRID:
         arrays[name] = getattr(trajectory.knots, name)
@@ -152,7 +147,32 @@ def write_trajectory(path: str | Path, trajectory: Trajectory) -> Path:
     for key, value in trajectory.solver.items():
         if isinstance(value, (bool, int, float, str)):
             arrays[f"solver_{key}"] = np.array(value)
-    return write_npz_atomic(path, **arrays)
+    return arrays
+
+
+def write_trajectory(path: str | Path, trajectory: Trajectory) -> Path:
+    """Write ``trajectory`` to ``path`` (``.npz``) atomically.
+
+    Raises:
+        OutputError: the folder does not exist or is not writable.
+
+    """
+    return write_npz_atomic(path, **trajectory_arrays(trajectory))
+
+
+def encode_trajectory(trajectory: Trajectory) -> bytes:
+    """The bytes of the ``.npz`` file of ``trajectory``, in memory (the file's exact content)."""
+    return npz_bytes(**trajectory_arrays(trajectory))
+
+
+def decode_trajectory(data: bytes, source: str = "<memory>") -> Trajectory:
+    """Read the bytes of a trajectory file (:func:`encode_trajectory`) with the file's checks.
+
+    Raises:
+        InputFileError: as :func:`load_trajectory`; ``source`` names the bytes in messages.
+
+    """
+    return _checked(read_npz_bytes(data, source, "trajectory"), Path(source))
 
 
 def load_trajectory(path: str | Path) -> Trajectory:
@@ -166,7 +186,11 @@ def load_trajectory(path: str | Path) -> Trajectory:
     path = Path(path)
     if not path.is_file():
         raise InputFileError(path, "no such trajectory file", hint="make one with hexopt optimize")
-    arrays = read_npz(path, "trajectory")
+    return _checked(read_npz(path, "trajectory"), path)
+
+
+def _checked(arrays: dict[str, NDArray], path: Path) -> Trajectory:
+    """The trajectory of a file's ``arrays``, every check of :func:`load_trajectory` made."""
     if str(arrays.get("format", "")) != TRAJECTORY_FORMAT:
         raise InputFileError(
             path, "not a hexopt trajectory file", hint=f"expected format {TRAJECTORY_FORMAT}"

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from hexopt.io.problem import Problem
+from hexopt.pipeline.problem import Problem
 
 
 def _tqdm_bar(progress: bool) -> Any:
@@ -16,12 +16,15 @@ def _tqdm_bar(progress: bool) -> Any:
 
 
 def plan_problem_footsteps(
-    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool, out_dir: Path
+    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool
 ) -> Any:
     """Run the footstep search with the problem's start, goal, gait and planner options.
 
-    When the search fails, its furthest state is drawn to ``out_dir/search_failed.png`` (one
-    atomic file) and the error's hint names the picture.
+    Raises:
+        PlanningError: the search found no way; its ``draw_failure(folder)`` draws the
+            furthest state into ``folder/search_failed.png`` (one atomic file) and returns
+            the picture's path (nothing is drawn unless it is called).
+
     """
     from hexopt.errors import PlanningError
     from hexopt.footsteps.search import Goal
@@ -40,20 +43,26 @@ def plan_problem_footsteps(
         return _search(terrain, costmap, geom, gait, start, goal, options, problem, progress)
     except PlanningError as error:
         if error.furthest is not None:
-            from hexopt.footsteps.plot import plot_failure
-            from hexopt.io.atomic import ensure_output_dir
+            furthest, message = error.furthest, error.message
 
-            picture = plot_failure(
-                error.furthest,
-                terrain,
-                costmap.cost,
-                ensure_output_dir(out_dir) / "search_failed.png",
-                goal=goal,
-                leg_names=geom.leg_names,
-                message=error.message,
-                valid=getattr(costmap, "valid", None),
-            )
-            error.hint = f"{error.hint}; furthest state drawn in {picture}"
+            def draw_failure(folder: Path) -> Path:
+                from hexopt.footsteps.plot import plot_failure
+                from hexopt.io.atomic import ensure_output_dir
+
+                return Path(
+                    plot_failure(
+                        furthest,
+                        terrain,
+                        costmap.cost,
+                        ensure_output_dir(folder) / "search_failed.png",
+                        goal=goal,
+                        leg_names=geom.leg_names,
+                        message=message,
+                        valid=getattr(costmap, "valid", None),
+                    )
+                )
+
+            error.draw_failure = draw_failure
         raise
 
 

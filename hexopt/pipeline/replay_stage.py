@@ -2,18 +2,28 @@
 
 :func:`check_replay_possible` runs right after the footstep search (before the long NLP), so a
 terrain the height field cannot represent near the footholds stops the run with a clear error
-instead of failing at the end. :func:`replay_stage` replays the written trajectory file with
-the default controller (``ff+pd``, :class:`hexopt.sim.controller.ReplayGains`) and writes the
-replay files next to it. :func:`replay_verdict` folds the outcome into the run's verdict.
+instead of failing at the end. :func:`replay_in_memory` replays the verified trajectory with
+the default controller (``ff+pd``, :class:`hexopt.sim.controller.ReplayGains`) in memory;
+:meth:`ReplayOutcome.write` writes the replay files. :func:`replay_verdict` folds the outcome
+into the run's verdict.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from hexopt.io.trajectory_file import Trajectory
+
+if TYPE_CHECKING:
+    from hexopt.footsteps.plan import FootstepPlan
+    from hexopt.robot.robot import Robot
+    from hexopt.sim.model import SimModel
+    from hexopt.sim.replay import ReplayResult
+    from hexopt.terrain.heightmap import HeightMap
 
 VERDICTS = {
     "verified-walks": "OK: converged, verified and walks in simulation (MuJoCo replay)",
@@ -26,33 +36,71 @@ VERDICTS = {
 
 @dataclass(frozen=True)
 class ReplayOutcome:
-    """What the replay stage produced.
+    """A replay of a verified trajectory in MuJoCo, in memory (:func:`replay_in_memory`).
 
     Attributes:
-        metrics: The figures of ``replay.json`` (:class:`hexopt.sim.metrics.ReplayMetrics`).
-        video: ``"mujoco"``, ``"matplotlib"`` or None.
-        files: Names of the replay files written.
-        failures: The bounds missed, in words (empty when it walks).
+        result: The simulated replay (:class:`hexopt.sim.replay.ReplayResult`).
+        trajectory: The trajectory replayed.
+        sim: The MuJoCo model it ran on (needed to render ``replay.gif``).
+        summary: The content of ``replay.json`` without the video
+            (:func:`hexopt.sim.replay_files.replay_summary`).
 
     """
 
-    metrics: dict[str, Any]
-    video: str | None
-    files: tuple[str, ...]
-    failures: tuple[str, ...] = field(default=())
+    result: ReplayResult
+    trajectory: Trajectory
+    sim: SimModel
+    summary: dict[str, Any]
 
     @property
     def walks(self) -> bool:
         """The replay did not fall and met every bound."""
-        return bool(self.metrics["walks"])
+        return bool(self.result.metrics.walks)
 
-    def to_dict(self) -> dict[str, Any]:
+    @property
+    def failures(self) -> tuple[str, ...]:
+        """The bounds missed, in words (empty when it walks)."""
+        return tuple(self.result.metrics.failures())
+
+    @property
+    def metrics(self) -> dict[str, Any]:
+        """The figures of ``replay.json`` (fell, errors, slip, saturation, ...)."""
+        return {k: v for k, v in self.summary.items() if k not in ("video", "failures")}
+
+    def write(self, folder: str | Path, *, video: bool) -> ReplayFiles:
+        """Write ``replay.npz``, ``replay.json``, ``replay.png`` (and ``replay.gif``).
+
+        Raises:
+            OutputError: the folder cannot be written.
+
+        """
+        from hexopt.sim.replay_files import write_replay
+
+        files, summary = write_replay(folder, self.result, self.trajectory, self.sim, video=video)
+        return ReplayFiles(summary["video"], files)
+
+    def to_dict(self, files: ReplayFiles | None = None) -> dict[str, Any]:
         """The ``replay`` entry of ``report.json`` and the summary."""
-        return {**self.metrics, "video": self.video, "files": list(self.files),
+        return {**self.metrics, "video": None if files is None else files.video,
+                "files": [] if files is None else list(files.files),
                 "failures": list(self.failures)}  # fmt: skip
 
 
-def check_replay_possible(terrain: Any, plan: Any) -> None:
+@dataclass(frozen=True)
+class ReplayFiles:
+    """What :meth:`ReplayOutcome.write` wrote: the video's renderer and the file names.
+
+    Attributes:
+        video: ``"mujoco"``, ``"matplotlib"`` or None (no video asked).
+        files: Names of the replay files written.
+
+    """
+
+    video: str | None
+    files: tuple[str, ...] = field(default=())
+
+
+def check_replay_possible(terrain: HeightMap, plan: FootstepPlan) -> None:
     """Fail before the NLP when the terrain near the plan's footholds is no height field.
 
     Raises:
@@ -66,20 +114,16 @@ def check_replay_possible(terrain: Any, plan: Any) -> None:
     check_representable(terrain, SimOptions(), np.concatenate(points) if points else None)
 
 
-def replay_stage(
-    trajectory_path: Path, robot: Any, out_dir: Path, *, video: bool, progress: bool
-) -> ReplayOutcome:
-    """Replay the trajectory file at ``trajectory_path`` and write the replay files."""
-    from hexopt.io.trajectory_file import load_trajectory
+def replay_in_memory(trajectory: Trajectory, robot: Robot) -> ReplayOutcome:
+    """Replay ``trajectory`` with the default controller (``ff+pd``); writes nothing."""
     from hexopt.sim.replay import replay_model, replay_trajectory
-    from hexopt.sim.replay_files import write_replay
+    from hexopt.sim.replay_files import replay_summary
+    from hexopt.sim.sphere_contact import sphere_contact_report
 
-    trajectory = load_trajectory(trajectory_path)
     sim = replay_model(robot, trajectory)
-    result = replay_trajectory(trajectory, robot, sim=sim, progress=progress)
-    files, summary = write_replay(out_dir, result, trajectory, sim, video=video)
-    metrics = {key: value for key, value in summary.items() if key not in ("video", "failures")}
-    return ReplayOutcome(metrics, summary["video"], files, tuple(result.metrics.failures()))
+    result = replay_trajectory(trajectory, robot, sim=sim, progress=False)
+    sphere = sphere_contact_report(trajectory, sim.robot).to_dict()
+    return ReplayOutcome(result, trajectory, sim, replay_summary(result, None, sphere))
 
 
 def replay_note(outcome: ReplayOutcome) -> str:

@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hexopt.io.problem import Problem
-
 if TYPE_CHECKING:
-    from hexopt.pipeline.run import PipelineResult
+    from hexopt.footsteps.plan import FootstepPlan
+    from hexopt.pipeline.problem import Problem
+    from hexopt.pipeline.result import PlanResult, WrittenRun
+    from hexopt.pipeline.trajectory import TrajectoryOutcome
+    from hexopt.robot.robot import Robot
+    from hexopt.terrain.heightmap import HeightMap
 
 REPORT_FORMAT = "hexopt-plan-report/1"
 
@@ -69,33 +73,48 @@ def json_safe(value: Any) -> Any:
     return str(value)
 
 
-def run_summary(
-    problem: Problem,
-    terrain: Any,
-    robot: Any,
-    plan: Any,
-    facts: dict[str, Any],
-    converged: bool,
-    verified: bool,
-    replay: dict[str, Any] | None = None,
+def trajectory_summary(
+    outcome: TrajectoryOutcome, replay: dict[str, Any] | None = None
 ) -> dict[str, Any]:
-    """Summarise a run: route, distance [m], phases, steps, walking time [s], solver, verdict.
+    """The verdict of a trajectory: solver facts, converged, verified, replay, verdict.
 
-    ``replay`` is the replay stage's figures (``ReplayOutcome.to_dict()``), None when the run
-    was not replayed; it also decides between ``verified-walks`` and
-    ``verified-fails-in-simulation``.
+    ``replay`` is the replay's figures (``ReplayOutcome.to_dict()``), None when not replayed;
+    it decides between ``verified-walks`` and ``verified-fails-in-simulation``.
     """
     from hexopt.pipeline.replay_stage import replay_verdict
 
-    start = np.array([problem.start.x, problem.start.y])
-    goal = np.array([problem.goal.x, problem.goal.y])
-    end = np.array(plan.phases[-1].body.position[:2]) if plan.phases else start
+    converged, verified = outcome.converged, outcome.verified
     verdict = (
         "verified"
         if converged and verified
         else ("not-converged" if not converged else "verification-failed")
     )
     verdict = replay_verdict(verdict, None if replay is None else bool(replay["walks"]))
+    return {
+        "solver": solver_facts(outcome.result),
+        "converged": converged,
+        "verified": verified,
+        "replay": replay,
+        "verdict": verdict,
+    }
+
+
+def run_summary(
+    problem: Problem,
+    terrain: HeightMap,
+    robot: Robot,
+    plan: FootstepPlan,
+    outcome: TrajectoryOutcome,
+    replay: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Summarise a run: route, distance [m], phases, steps, walking time [s], and the verdict.
+
+    The verdict's keys are :func:`trajectory_summary`'s (solver, converged, verified, replay,
+    verdict).
+    """
+    start = np.array([problem.start.x, problem.start.y])
+    goal = np.array([problem.goal.x, problem.goal.y])
+    end = np.array(plan.phases[-1].body.position[:2]) if plan.phases else start
     return {
         "problem": problem.name,
         "robot": robot.name,
@@ -107,38 +126,41 @@ def run_summary(
         "phases": len(plan.phases),
         "steps": count_steps(plan),
         "duration": float(plan.duration),
-        "solver": facts,
-        "converged": converged,
-        "verified": verified,
-        "replay": replay,
-        "verdict": verdict,
+        **trajectory_summary(outcome, replay),
     }
 
 
 def run_report(
-    problem: Problem,
+    problem: Problem | None,
     summary: dict[str, Any],
-    stages: list[StageTime],
-    facts: dict[str, Any],
-    result: Any,
-    report: Any,
+    stages: Sequence[StageTime],
+    outcome: TrajectoryOutcome,
 ) -> dict[str, Any]:
-    """Build ``report.json``: summary, stage times [s], solver facts, every check, machine."""
+    """Build ``report.json`` (``hexopt plan`` and ``hexopt optimize`` alike).
+
+    Keys: ``format``, ``passed`` (converged and verified), ``trajectory`` (the file's name),
+    ``problem`` (None for ``hexopt optimize``), ``summary``, ``stages`` (name, seconds, note),
+    ``solver`` (statistics), ``verification`` (every check) and ``machine``.
+    """
     from hexopt.benchmarking import machine_facts
 
-    details = result.to_dict() if hasattr(result, "to_dict") else {}
+    about = None
+    if problem is not None:
+        about = {
+            "name": problem.name,
+            "path": str(problem.path),
+            "description": problem.description,
+        }
     return json_safe(
         {
             "format": REPORT_FORMAT,
-            "problem": {
-                "name": problem.name,
-                "path": str(problem.path),
-                "description": problem.description,
-            },
+            "passed": outcome.passed,
+            "trajectory": outcome.file_name,
+            "problem": about,
             "summary": summary,
             "stages": [{"name": s.name, "seconds": s.seconds, "note": s.note} for s in stages],
-            "solver": {**details, **facts},
-            "verification": report.to_dict() if report is not None else None,
+            "solver": {**outcome.result.to_dict(), **solver_facts(outcome.result)},
+            "verification": outcome.verification.to_dict(),
             "machine": machine_facts(),
         }
     )
@@ -154,9 +176,10 @@ def _solve_split(solver: dict[str, Any]) -> str:
     )
 
 
-def format_summary(result: PipelineResult) -> str:
+def format_summary(result: PlanResult, written: WrittenRun | None = None) -> str:
     """Format the one-screen summary ``hexopt plan`` prints (route, plan, times, verdict)."""
-    s = result.summary
+    s = result.summary if written is None else written.summary
+    stages = result.stages if written is None else written.stages
     solver = s["solver"]
     lines = [
         f"problem    {s['problem']}  ({s['robot']} on {str(s['terrain']).split('(')[0]})",
@@ -165,22 +188,23 @@ def format_summary(result: PipelineResult) -> str:
         f"plan       {s['phases']} phases, {s['steps']} steps, {s['duration']:.2f} s of walking",
         f"solver     {solver.get('solver', '?')}: {solver.get('status', '?')}, "
         f"{solver.get('iterations', '?')} iterations{_solve_split(solver)}",
-        "stages     " + ", ".join(f"{t.name} {t.seconds:.2f} s" for t in result.stages),
-        f"total      {sum(t.seconds for t in result.stages):.2f} s",
+        "stages     " + ", ".join(f"{t.name} {t.seconds:.2f} s" for t in stages),
+        f"total      {sum(t.seconds for t in stages):.2f} s",
     ]
-    if result.verification is not None:
-        failed = [c.name for c in result.verification.failed]
-        checks = len(result.verification.to_dict().get("checks", [])) or "all"
-        lines.append(
-            "verify     "
-            + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
-        )
+    failed = [c.name for c in result.verification.failed]
+    checks = len(result.verification.to_dict().get("checks", [])) or "all"
+    lines.append(
+        "verify     "
+        + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
+    )
     if result.replay is not None:
         from hexopt.pipeline.replay_stage import replay_note
 
-        video = f"; replay.gif rendered by {result.replay.video}" if result.replay.video else ""
+        renderer = None if written is None or written.replay is None else written.replay.video
+        video = f"; replay.gif rendered by {renderer}" if renderer else ""
         lines.append(f"replay     {replay_note(result.replay)} (MuJoCo, ff+pd{video})")
-    lines.append(f"output     {result.out_dir}/ ({', '.join(result.files)})")
+    if written is not None:
+        lines.append(f"output     {written.out_dir}/ ({', '.join(written.files)})")
     from hexopt.pipeline.replay_stage import VERDICTS
 
     verdict = VERDICTS[result.verdict]

@@ -20,7 +20,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from hexopt.io.problem import read_problem_toml
+from hexopt.io.problem_file import read_problem_toml
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.verify.physics import PhysicsLimits
 

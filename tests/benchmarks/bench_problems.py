@@ -46,10 +46,10 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     import time
     from pathlib import Path
 
-    from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
     from hexopt.paths import problems_dir
     from hexopt.pipeline.footsteps import plan_problem_footsteps
+    from hexopt.pipeline.problem import load_problem
     from hexopt.robot import load_robot
     from hexopt.trajopt.optimize import finish, prepare_problem
     from hexopt.trajopt.solvers import make_solver, run_solver

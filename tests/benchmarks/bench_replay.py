@@ -32,14 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _default_trajectory(folder: Path) -> Path:
-    from hexopt.io.problem import load_problem
+    import hexopt
     from hexopt.paths import problems_dir
-    from hexopt.pipeline import customise_problem, run_problem
 
-    problem = customise_problem(load_problem(problems_dir() / "default.toml"), out_dir=folder)
-    result = run_problem(problem, pictures="none", progress=False, replay=False)
+    result = hexopt.plan(problems_dir() / "default.toml", replay=False)
     if not result.ok:
         raise RuntimeError(f"the default problem did not verify: {result.verdict}")
+    result.write(folder, pictures="none")
     return folder / "trajectory.npz"
 
 

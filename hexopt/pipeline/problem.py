@@ -23,20 +23,18 @@ directory (where the command runs).
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.errors import ConfigError, HexoptError, ProblemFileError
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.search import Goal
 from hexopt.gait.options import GaitOptions
+from hexopt.io.problem_file import read_problem_toml
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+if TYPE_CHECKING:
+    from hexopt.trajopt.options import TrajoptOptions
 
 SECTIONS = ("robot", "terrain", "costmap", "start", "goal", "gait", "planner", "trajopt", "output")
 TOP_KEYS = ("name", "description", *SECTIONS)
@@ -110,7 +108,7 @@ class Problem:
     costmap_model: str = "default"
     gait: GaitOptions = field(default_factory=GaitOptions)
     planner: PlannerOptions = field(default_factory=PlannerOptions)
-    trajopt: Any = None
+    trajopt: TrajoptOptions = field(default_factory=lambda: _trajopt({}, Path("<defaults>")))
     output_dir: Path = Path("out")
 
     def build_terrain(self) -> Any:
@@ -154,22 +152,6 @@ def load_problem(path: str | Path) -> Problem:
     return problem_from_dict(read_problem_toml(path), path)
 
 
-def read_problem_toml(path: str | Path) -> dict[str, Any]:
-    """The parsed TOML of a problem file, not yet validated.
-
-    Raises:
-        ProblemFileError: the file does not exist or is not valid TOML.
-
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ProblemFileError(path, "no such problem file", hint="see problems/ for examples")
-    try:
-        return tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ProblemFileError(path, f"not a valid TOML file: {exc}") from exc
-
-
 def problem_from_dict(data: dict[str, Any], path: str | Path) -> Problem:
     """Validate the parsed TOML ``data`` of the problem file ``path``.
 
@@ -203,6 +185,48 @@ def problem_from_dict(data: dict[str, Any], path: str | Path) -> Problem:
         trajopt=_trajopt(data.get("trajopt", {}), path),
         output_dir=Path(_output(data.get("output", {}), path, name)),
     )
+
+
+def customise_problem(
+    problem: Problem,
+    *,
+    terrain_file: str | Path | None = None,
+    terrain_options: dict[str, Any] | None = None,
+    goal: tuple[float, float] | None = None,
+    out_dir: str | Path | None = None,
+) -> Problem:
+    """Apply the command line's overrides to a problem.
+
+    Args:
+        problem: The problem file's content.
+        terrain_file: A terrain file (``.npz``, ``.npy``, grayscale image) replacing
+            ``[terrain]``; relative to the working directory.
+        terrain_options: ``resolution`` [m/cell], ``height_range`` [m] and ``origin`` [m] for
+            files that do not carry them (``.npy``, images).
+        goal: New goal centre (x, y) [m]; the tolerance of the file is kept.
+        out_dir: New output folder.
+
+    Raises:
+        ConfigError: ``goal`` is not two finite numbers.
+
+    """
+    if terrain_file is not None:
+        problem = problem.with_terrain_file(terrain_file)
+        if terrain_options:
+            table = dict(problem.terrain.table) | {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in terrain_options.items()
+                if v is not None
+            }
+            problem = replace(problem, terrain=replace(problem.terrain, table=table))
+    if goal is not None:
+        gx, gy = (float(v) for v in goal)
+        if not (math.isfinite(gx) and math.isfinite(gy)):
+            raise ConfigError("goal", goal, "must be two finite numbers X Y [m]")
+        problem = replace(problem, goal=GoalRegion(gx, gy, problem.goal.tolerance, None))
+    if out_dir is not None:
+        problem = replace(problem, output_dir=Path(out_dir))
+    return problem
 
 
 # --- sections ----------------------------------------------------------------------------------
@@ -292,7 +316,8 @@ def _output(table: dict[str, Any], path: Path, name: str) -> str:
     return _string(table, "dir", path, "output", default=f"out/{name}")
 
 
-def _trajopt(table: dict[str, Any], path: Path) -> Any:
+def _trajopt(table: dict[str, Any], path: Path) -> TrajoptOptions:
+    # Imported here: hexopt.trajopt loads CasADi, which building the command line must not.
     from hexopt.trajopt.options import TrajoptOptions
 
     try:
