@@ -26,18 +26,39 @@ from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
-from hexopt import _API
 from hexopt.errors import ConfigError
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.search import Goal
 from hexopt.gait.options import GaitOptions
+from hexopt.io.terrain_file import load_terrain
+from hexopt.io.trajectory_file import Trajectory, load_trajectory
 from hexopt.pipeline.problem import Problem, customise_problem, load_problem
-from hexopt.pipeline.result import PlanResult
+from hexopt.pipeline.result import PlanResult, WrittenRun
 from hexopt.pipeline.run import run_pipeline
+from hexopt.pipeline.trajectory import TrajectoryOutcome, optimize_and_verify
+from hexopt.robot import Robot, load_robot
 from hexopt.terrain import HeightMap
 from hexopt.trajopt.options import TrajoptOptions
+from hexopt.verify import VerificationReport, verify_trajectory
 
-__all__ = list(_API)  # the names hexopt exports from here (defined once, in hexopt)
+#: What ``hexopt`` exports from here (``hexopt._API`` names the same, test_api checks).
+__all__ = [
+    "HeightMap",
+    "PlanResult",
+    "Problem",
+    "Robot",
+    "Trajectory",
+    "TrajectoryOutcome",
+    "VerificationReport",
+    "WrittenRun",
+    "load_problem",
+    "load_robot",
+    "load_terrain",
+    "load_trajectory",
+    "optimize_and_verify",
+    "plan",
+    "verify_trajectory",
+]
 
 #: The option sections :func:`plan` accepts keyword options of, with their problem attribute.
 OPTION_SECTIONS: tuple[tuple[str, type[Any]], ...] = (

@@ -118,6 +118,19 @@ def test_bad_pictures_level_is_refused(short_walk, tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_hexopt_exports_the_api():
+    """Every name of hexopt.api's __all__ is an attribute of hexopt (loaded on first use), and
+    every error type of hexopt.errors is exported too."""
+    import hexopt.api
+
+    assert set(hexopt._API) == set(hexopt.api.__all__)
+    for name in hexopt.api.__all__:
+        assert getattr(hexopt, name) is getattr(hexopt.api, name)
+    assert {k.__name__ for k in _error_types() if issubclass(k, hexopt.HexoptError)} <= set(
+        hexopt.__all__
+    )
+
+
 def test_errors_carry_no_exit_codes():
     """Exit codes live in the command line only: no error class defines one."""
     assert not any(hasattr(kind, "exit_code") for kind in _error_types())

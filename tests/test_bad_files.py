@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from hexopt.cli import main
+from hexopt.io.terrain_file import save_terrain
 from hexopt.io.trajectory_file import write_trajectory
 from hexopt.paths import problems_dir, robots_dir
 from hexopt.robot import load_robot
-from hexopt.terrain import save_terrain
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.standard_plans import tripod_walk_plan

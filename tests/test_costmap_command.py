@@ -19,7 +19,8 @@ def test_costmap_command_writes_npz_and_png(tmp_path, capsys):
 
 def test_costmap_command_with_the_oracle_and_a_terrain_file(tmp_path):
     """--model oracle works on a terrain .npz file and stores the oracle's name."""
-    from hexopt.terrain import make_terrain, save_terrain
+    from hexopt.io.terrain_file import save_terrain
+    from hexopt.terrain import make_terrain
 
     path = save_terrain(make_terrain("steps", length=0.5, width=0.3), tmp_path / "t.npz")
     assert main(["costmap", str(path), "--model", "oracle", "--out", str(tmp_path / "o")]) == 0

@@ -77,8 +77,8 @@ def test_problem_reference_lists_every_key(site):
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.gait.options import GaitOptions
     from hexopt.pipeline.problem import SECTIONS, TOP_KEYS
+    from hexopt.pipeline.terrain_spec import FILE_KEYS
     from hexopt.terrain import terrain_names, terrain_parameters
-    from hexopt.terrain.registry import FILE_KEYS
     from hexopt.trajopt.options import CostWeights, TrajoptOptions
 
     text = built_text(site, "problem-file").replace("&quot;", '"')

@@ -101,7 +101,8 @@ def user_map(tmp_path: Path) -> tuple[Path, Path]:
     import numpy as np
     from PIL import Image
 
-    from hexopt.terrain import HeightMap, save_terrain
+    from hexopt.io.terrain_file import save_terrain
+    from hexopt.terrain import HeightMap
 
     x = np.arange(-0.5, 0.9 + 1e-9, 0.01)
     y = np.arange(-0.5, 0.5 + 1e-9, 0.01)
@@ -245,7 +246,8 @@ def test_map_too_rough_to_cross(tmp_path):
     furthest state drawn, and no plan or trajectory written."""
     import numpy as np
 
-    from hexopt.terrain import HeightMap, save_terrain
+    from hexopt.io.terrain_file import save_terrain
+    from hexopt.terrain import HeightMap
 
     x = np.arange(-0.5, 1.6 + 1e-9, 0.01)
     y = np.arange(-0.6, 0.6 + 1e-9, 0.01)

@@ -6,7 +6,7 @@ from PIL import Image
 
 from hexopt.cli import main
 from hexopt.footsteps.plan import FootstepPlan
-from hexopt.terrain import load_terrain
+from hexopt.io.terrain_file import load_terrain
 
 PROBLEM = """
 name = "{name}"
@@ -84,7 +84,8 @@ def test_bad_problem_key_is_one_clear_line(tmp_path, capsys):
 
 def test_terrain_option_replaces_the_problem_terrain(tmp_path):
     """--terrain FILE plans on that height map, and terrain.npz is a copy of it."""
-    from hexopt.terrain import make_terrain, save_terrain
+    from hexopt.io.terrain_file import save_terrain
+    from hexopt.terrain import make_terrain
 
     steps = make_terrain("stairs", length=2.0, riser=0.03, n_steps=2)
     save_terrain(steps, tmp_path / "steps.npz")

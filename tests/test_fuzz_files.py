@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from hexopt.errors import HexoptError
+from hexopt.io.terrain_file import load_terrain
 from hexopt.io.trajectory_file import write_trajectory
 from hexopt.robot import load_robot
-from hexopt.terrain.files import load_terrain
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.static import standing_trajectory
 from hexopt.verify import verify_trajectory

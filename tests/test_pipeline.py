@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from hexopt.errors import ConfigError, OutputError, TerrainError
+from hexopt.io.terrain_file import save_terrain
 from hexopt.paths import problems_dir
 from hexopt.pipeline import (
     OUTPUT_FILES,
@@ -20,7 +21,7 @@ from hexopt.pipeline import (
     staging_dir,
 )
 from hexopt.pipeline.problem import load_problem
-from hexopt.terrain import HeightMap, save_terrain
+from hexopt.terrain import HeightMap
 
 
 @pytest.fixture()

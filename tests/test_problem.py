@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from hexopt.errors import InputFileError, ProblemFileError
+from hexopt.io.terrain_file import save_terrain
 from hexopt.paths import problems_dir
 from hexopt.pipeline.problem import load_problem
-from hexopt.terrain import make_terrain, save_terrain
+from hexopt.terrain import make_terrain
 
 SHIPPED = sorted(problems_dir().glob("*.toml"))
 MINIMAL = """

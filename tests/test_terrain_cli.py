@@ -7,8 +7,9 @@ from hexopt.commands.terrain import parse_params
 from hexopt.errors import ConfigError
 from hexopt.features import template_bank
 from hexopt.features.plot import plot_templates
-from hexopt.terrain import load_terrain, make_terrain
-from hexopt.terrain.plot import plot_terrain
+from hexopt.io.terrain_file import load_terrain
+from hexopt.terrain import make_terrain
+from hexopt.viz.terrain import plot_terrain
 
 
 def is_png(path, min_size=(400, 300)):

@@ -2,15 +2,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from hexopt.commands._terrain_options import open_terrain
 from hexopt.errors import ConfigError, InputFileError, UnknownTerrainError
-from hexopt.terrain import (
-    HeightMap,
-    load_terrain,
-    make_terrain,
-    open_terrain,
-    save_terrain,
-    terrain_from_spec,
-)
+from hexopt.io.terrain_file import load_terrain, save_terrain
+from hexopt.pipeline.terrain_spec import TerrainSpec
+from hexopt.terrain import HeightMap, make_terrain
 
 
 def test_npz_round_trip(tmp_path):
@@ -110,7 +106,7 @@ def test_spec_file_form_is_relative_to_base_dir(tmp_path):
     (tmp_path / "maps").mkdir()
     Image.fromarray(np.full((4, 6), 255, dtype=np.uint8)).save(tmp_path / "maps" / "x.png")
     spec = {"file": "maps/x.png", "resolution": 0.01, "height_range": [0, 0.1]}
-    hm = terrain_from_spec(spec, base_dir=tmp_path)
+    hm = TerrainSpec(spec, base_dir=tmp_path).build()
     assert hm.shape == (4, 6) and hm.heights.max() == pytest.approx(0.1)
 
 

@@ -4,7 +4,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from hexopt.errors import ConfigError, UnknownTerrainError
-from hexopt.terrain import HeightMap, make_terrain, terrain_from_spec, terrain_names
+from hexopt.pipeline.terrain_spec import TerrainSpec
+from hexopt.terrain import HeightMap, make_terrain, terrain_names
 from hexopt.terrain.dem import rescale_dem
 from hexopt.terrain.fractal import diamond_square
 
@@ -168,7 +169,7 @@ def test_spec_generator_form():
     """A generator spec equals make_terrain with the same parameters."""
     spec = {"generator": "stairs", "riser": 0.05, "n_steps": 3}
     assert np.array_equal(
-        terrain_from_spec(spec).heights, make_terrain("stairs", riser=0.05, n_steps=3).heights
+        TerrainSpec(spec).build().heights, make_terrain("stairs", riser=0.05, n_steps=3).heights
     )
 
 
@@ -184,5 +185,5 @@ def test_spec_generator_form():
 def test_spec_errors_name_the_key(spec, match):
     """Unknown keys and ambiguous specs are ConfigErrors naming the key and accepted ones."""
     with pytest.raises(ConfigError, match=match) as info:
-        terrain_from_spec(spec)
+        TerrainSpec(spec).build()
     assert "accepted" in info.value.hint or "generators" in info.value.hint

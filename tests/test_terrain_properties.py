@@ -6,7 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from hexopt.terrain import HeightMap, load_terrain, make_terrain, save_terrain
+from hexopt.io.terrain_file import load_terrain, save_terrain
+from hexopt.terrain import HeightMap, make_terrain
 
 sizes = st.tuples(st.floats(0.6, 2.0), st.floats(0.3, 1.2), st.sampled_from([0.01, 0.02, 0.025]))
 

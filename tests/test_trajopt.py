@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from hexopt.cli import main
+from hexopt.io.terrain_file import save_terrain
 from hexopt.io.trajectory_file import load_trajectory
 from hexopt.pipeline.trajectory import optimize_to_folder
 from hexopt.robot import load_robot
-from hexopt.terrain import save_terrain
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions

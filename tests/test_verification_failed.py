@@ -10,9 +10,9 @@ import json
 import pytest
 
 from hexopt.cli import main
+from hexopt.io.terrain_file import save_terrain
 from hexopt.paths import problems_dir
 from hexopt.robot import load_robot
-from hexopt.terrain import save_terrain
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.standard_plans import tripod_walk_plan
 

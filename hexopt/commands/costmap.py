@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from hexopt.terrain.arguments import add_terrain_arguments
+from hexopt.commands._terrain_options import add_terrain_arguments
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,10 +33,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Compute, save and draw the cost map."""
+    from hexopt.commands._terrain_options import terrain_from_args
     from hexopt.io.atomic import ensure_output_dir
     from hexopt.learning import compute_costmap
     from hexopt.learning.plot import plot_costmap
-    from hexopt.terrain.arguments import terrain_from_args
 
     heightmap = terrain_from_args(args)
     model = None if args.model == "default" else args.model

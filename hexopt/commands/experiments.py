@@ -127,10 +127,10 @@ def run_default(args: argparse.Namespace) -> int:
 def _training_set(args: argparse.Namespace):  # noqa: ANN202 - returns a PatchSet
     import numpy as np
 
+    from hexopt.commands._terrain_options import open_terrain
     from hexopt.errors import ConfigError
     from hexopt.learning.datasets import sample_cells, template_patches, terrain_patches
     from hexopt.learning.labels import labels_to_patchset, read_labels
-    from hexopt.terrain import open_terrain
 
     parts = []
     for path in args.labels:

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hexopt.terrain.arguments import add_terrain_file_options
+from hexopt.commands._terrain_options import add_terrain_file_options
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -44,16 +44,16 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexopt footsteps``; returns the exit status (PlanningError exits 3 via the CLI)."""
     from dataclasses import replace
 
+    from hexopt.commands._terrain_options import terrain_file_options
     from hexopt.errors import PlanningError
     from hexopt.footsteps.plot import plot_failure, plot_plan
     from hexopt.io.atomic import ensure_output_dir
+    from hexopt.io.terrain_file import save_terrain
     from hexopt.learning import compute_costmap
     from hexopt.pipeline import customise_problem
     from hexopt.pipeline.problem import load_problem
     from hexopt.progress import progress_bar
     from hexopt.robot import load_robot
-    from hexopt.terrain import save_terrain
-    from hexopt.terrain.arguments import terrain_file_options
 
     problem = customise_problem(
         load_problem(args.problem),

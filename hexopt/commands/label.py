@@ -18,7 +18,7 @@ NON_INTERACTIVE = {"agg", "pdf", "ps", "svg", "cairo", "template", "pgf"}
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``hexopt label``."""
-    from hexopt.terrain.arguments import add_terrain_arguments
+    from hexopt.commands._terrain_options import add_terrain_arguments
 
     parser = subparsers.add_parser("label", help="label terrain patches good / bad (expert tool)")
     add_terrain_arguments(parser, metavar="TERRAIN")
@@ -38,9 +38,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run a labelling session (interactive, or by the oracle)."""
+    from hexopt.commands._terrain_options import terrain_from_args
     from hexopt.learning.labeller import Labeller
     from hexopt.learning.oracle import robot_oracle_config
-    from hexopt.terrain.arguments import terrain_from_args
 
     heightmap = terrain_from_args(args)
     labeller = Labeller(

@@ -67,7 +67,7 @@ def _options(args: argparse.Namespace):  # noqa: ANN202 - TrajoptOptions, import
 
 def _terrain(args: argparse.Namespace, plan_terrain: str):  # noqa: ANN202 - HeightMap
     from hexopt.errors import InputFileError
-    from hexopt.terrain.files import load_terrain
+    from hexopt.io.terrain_file import load_terrain
 
     path = args.terrain
     if path is None:

@@ -13,8 +13,8 @@ import sys
 from pathlib import Path
 
 from hexopt.commands._exit_codes import VERDICT_CODES
+from hexopt.commands._terrain_options import add_terrain_file_options
 from hexopt.errors import PlanningError
-from hexopt.terrain.arguments import add_terrain_file_options
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -54,9 +54,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``hexopt plan``: :func:`hexopt.plan`, then :meth:`~hexopt.PlanResult.write`."""
     import hexopt
+    from hexopt.commands._terrain_options import terrain_file_options
     from hexopt.paths import problems_dir
     from hexopt.pipeline import customise_problem, format_summary, prepare_output
-    from hexopt.terrain.arguments import terrain_file_options
 
     path = args.problem if args.problem is not None else problems_dir() / "default.toml"
     problem = customise_problem(

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from hexopt.terrain.arguments import add_terrain_arguments, parse_params, terrain_from_args
+from hexopt.commands._terrain_options import add_terrain_arguments, parse_params, terrain_from_args
 
 __all__ = ["parse_params", "register"]  # parse_params: re-exported for other commands
 
@@ -55,7 +55,7 @@ def run_list(args: argparse.Namespace) -> int:
 
 def run_show(args: argparse.Namespace) -> int:
     """Draw the terrain to ``--out``."""
-    from hexopt.terrain.plot import plot_terrain
+    from hexopt.viz.terrain import plot_terrain
 
     heightmap = terrain_from_args(args)
     path = plot_terrain(heightmap, args.out)
@@ -65,7 +65,7 @@ def run_show(args: argparse.Namespace) -> int:
 
 def run_make(args: argparse.Namespace) -> int:
     """Save the terrain to ``--out`` (.npz)."""
-    from hexopt.terrain import save_terrain
+    from hexopt.io.terrain_file import save_terrain
 
     heightmap = terrain_from_args(args)
     path = save_terrain(heightmap, args.out)

@@ -32,8 +32,10 @@ from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.search import Goal
 from hexopt.gait.options import GaitOptions
 from hexopt.io.problem_file import read_problem_toml
+from hexopt.pipeline.terrain_spec import TerrainSpec
 
 if TYPE_CHECKING:
+    from hexopt.terrain.heightmap import HeightMap
     from hexopt.trajopt.options import TrajoptOptions
 
 SECTIONS = ("robot", "terrain", "costmap", "start", "goal", "gait", "planner", "trajopt", "output")
@@ -53,19 +55,6 @@ class RobotSpec:
     def spec(self) -> str:
         """What :func:`hexopt.robot.load_robot` takes: the name or the URDF path."""
         return self.name if self.name is not None else str(self.urdf)
-
-
-@dataclass(frozen=True)
-class TerrainSpec:
-    """``[terrain]``: the table as written, and the folder its relative paths start from.
-
-    ``from_command_line``: the table was made from ``--terrain``/``--resolution``/... options
-    (errors then name the option, not the problem file).
-    """
-
-    table: dict[str, Any]
-    base_dir: Path
-    from_command_line: bool = False
 
 
 @dataclass(frozen=True)
@@ -111,27 +100,19 @@ class Problem:
     trajopt: TrajoptOptions = field(default_factory=lambda: _trajopt({}, Path("<defaults>")))
     output_dir: Path = Path("out")
 
-    def build_terrain(self) -> Any:
+    def build_terrain(self) -> HeightMap:
         """Build the :class:`~hexopt.terrain.HeightMap` of ``[terrain]``.
 
         Raises:
-            ProblemFileError: a terrain parameter is invalid.
+            ProblemFileError: a terrain parameter is invalid (ConfigError naming the option
+                when the terrain came from the command line).
             InputFileError: a terrain file cannot be read.
 
         """
-        from hexopt.terrain import terrain_from_spec
-
         try:
-            return terrain_from_spec(self.terrain.table, self.terrain.base_dir)
+            return self.terrain.build()
         except ConfigError as error:
-            if self.terrain.from_command_line:
-                option = "--" + error.field.replace("_", "-")
-                raise ConfigError(
-                    option, error.value, error.message.split(": ", 1)[-1], hint=error.hint
-                ) from error
-            raise ProblemFileError(
-                self.path, f"[terrain] {error.message}", key=error.field, hint=error.hint
-            ) from error
+            raise _terrain_error(error, self.path, self.terrain.from_command_line) from error
 
     def with_terrain_file(self, path: str | Path) -> Problem:
         """Return the same problem on the terrain file ``path`` (relative to the working dir)."""
@@ -253,31 +234,18 @@ def _robot(table: dict[str, Any], path: Path, base_dir: Path) -> RobotSpec:
 
 
 def _terrain(table: dict[str, Any], path: Path, base_dir: Path) -> TerrainSpec:
-    from hexopt.terrain import terrain_names, terrain_parameters
-    from hexopt.terrain.registry import FILE_KEYS
+    try:
+        return TerrainSpec(table, base_dir)  # validated here, once
+    except ConfigError as error:
+        raise _terrain_error(error, path, from_command_line=False) from error
 
-    if ("generator" in table) == ("file" in table):
-        raise ProblemFileError(
-            path,
-            "[terrain] needs exactly one of generator or file",
-            key="terrain",
-            hint=f"generators: {', '.join(terrain_names())}; files: .npz, .npy, .png",
-        )
-    if "generator" in table:
-        generator = _string(table, "generator", path, "terrain")
-        if generator not in terrain_names():
-            raise ProblemFileError(
-                path,
-                f"unknown terrain generator {generator!r}",
-                key="terrain.generator",
-                hint=f"generators: {', '.join(terrain_names())}",
-            )
-        accepted = ("generator", *terrain_parameters(generator))
-    else:
-        _string(table, "file", path, "terrain")
-        accepted = ("file", *FILE_KEYS)
-    _check_keys(table, accepted, path, "terrain")
-    return TerrainSpec(dict(table), base_dir)
+
+def _terrain_error(error: ConfigError, path: Path, from_command_line: bool) -> HexoptError:
+    """A terrain spec's ConfigError as the problem file's error, or the option's."""
+    if from_command_line:
+        option = "--" + error.field.rsplit(".", 1)[-1].replace("_", "-")
+        return ConfigError(option, error.value, error.message.split(": ", 1)[-1], hint=error.hint)
+    return ProblemFileError(path, f"[terrain] {error.message}", key=error.field, hint=error.hint)
 
 
 def _start(table: dict[str, Any], path: Path) -> Pose2D:

@@ -197,7 +197,7 @@ class PlanResult:
 
     def _write_files(self, staged: Path, clock: StageClock, *, video: bool) -> ReplayFiles | None:
         """The data files (trajectory, replay, plan, cost map, terrain) into ``staged``."""
-        from hexopt.terrain import save_terrain
+        from hexopt.io.terrain_file import save_terrain
 
         with clock.stage("files") as note:
             self.outcome.write(staged)

@@ -1,29 +1,14 @@
-"""Terrain: height maps, generators, real DEMs, loaders and plots.
+"""Terrain: height maps, generators and real DEMs.
 
 ``make_terrain(name, **params)`` builds any of :func:`terrain_names` (see
-:mod:`hexopt.terrain.generators` and :mod:`hexopt.terrain.dem`); ``terrain_from_spec`` reads a
-problem file's terrain table; ``load_terrain``/``save_terrain`` handle files; ``plot_terrain``
-draws a map (top view + 3-D view).
+:mod:`hexopt.terrain.generators` and :mod:`hexopt.terrain.dem`). This package holds values and
+their generators only and imports nothing of hexopt but :mod:`hexopt.errors`: terrain files are
+:mod:`hexopt.io.terrain_file` (``load_terrain``/``save_terrain``), a problem's ``[terrain]``
+table is :mod:`hexopt.pipeline.terrain_spec`, the picture of a map is
+:func:`hexopt.viz.terrain.plot_terrain`.
 """
 
-from hexopt.terrain.files import load_terrain, open_terrain, save_terrain
 from hexopt.terrain.heightmap import HeightMap
-from hexopt.terrain.plot import plot_terrain
-from hexopt.terrain.registry import (
-    make_terrain,
-    terrain_from_spec,
-    terrain_names,
-    terrain_parameters,
-)
+from hexopt.terrain.registry import make_terrain, terrain_names, terrain_parameters
 
-__all__ = [
-    "HeightMap",
-    "load_terrain",
-    "make_terrain",
-    "open_terrain",
-    "plot_terrain",
-    "save_terrain",
-    "terrain_from_spec",
-    "terrain_names",
-    "terrain_parameters",
-]
+__all__ = ["HeightMap", "make_terrain", "terrain_names", "terrain_parameters"]

@@ -111,9 +111,9 @@ def _geometric_mean(values: list[float]) -> float | None:
 
 def run(args: argparse.Namespace) -> dict:
     """Run the benchmark; returns the figures per problem and the mean ratios."""
+    from hexopt.commands._terrain_options import parse_params
     from hexopt.errors import ConfigError
     from hexopt.paths import problems_dir
-    from hexopt.terrain.arguments import parse_params
 
     names = [p.strip() for p in args.problems.split(",") if p.strip()] or [
         p.stem for p in sorted(problems_dir().glob("*.toml"))

@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import argparse
 import ast
+from pathlib import Path
 from typing import Any
 
-from hexopt.errors import ConfigError
-from hexopt.terrain.files import open_terrain
+from hexopt.errors import ConfigError, UnknownTerrainError
+from hexopt.io.terrain_file import load_terrain
 from hexopt.terrain.heightmap import HeightMap
-from hexopt.terrain.registry import terrain_names
+from hexopt.terrain.registry import make_terrain, terrain_names
 
 
 def _parse_value(text: str) -> Any:
@@ -101,3 +102,21 @@ def terrain_from_args(args: argparse.Namespace) -> HeightMap:
     if params:
         raise ConfigError("-p", args.param, "generator parameters need a terrain name, not a file")
     return open_terrain(args.terrain, **file_options)
+
+
+def open_terrain(name_or_path: str | Path, **options: object) -> HeightMap:
+    """Open a terrain by name (:func:`make_terrain`) or by file (:func:`load_terrain`).
+
+    A known terrain name wins over a file of the same name in the current folder. ``options``
+    are passed through (generator parameters, or ``resolution``/``height_range``/``origin``).
+
+    Raises:
+        UnknownTerrainError: neither a terrain name nor an existing file.
+
+    """
+    text = str(name_or_path)
+    if text in terrain_names():
+        return make_terrain(text, **options)
+    if Path(text).is_file():
+        return load_terrain(text, **options)  # type: ignore[arg-type]
+    raise UnknownTerrainError(text, terrain_names())

@@ -217,24 +217,3 @@ def _image_heights(file: Path, height_range: Sequence[float] | None) -> NDArray[
         pixels = colour[..., 0]
     values = pixels.astype(np.float64) / scale
     return (low + (high - low) * values)[::-1]
-
-
-def open_terrain(name_or_path: str | Path, **options: object) -> HeightMap:
-    """Open a terrain by name (:func:`make_terrain`) or by file (:func:`load_terrain`).
-
-    A known terrain name wins over a file of the same name in the current folder. ``options``
-    are passed through (generator parameters, or ``resolution``/``height_range``/``origin``).
-
-    Raises:
-        UnknownTerrainError: neither a terrain name nor an existing file.
-
-    """
-    from hexopt.errors import UnknownTerrainError
-    from hexopt.terrain.registry import make_terrain, terrain_names
-
-    text = str(name_or_path)
-    if text in terrain_names():
-        return make_terrain(text, **options)
-    if Path(text).is_file():
-        return load_terrain(text, **options)  # type: ignore[arg-type]
-    raise UnknownTerrainError(text, terrain_names())
