@@ -5,6 +5,25 @@ site_dir: site
 strict: true
 hooks:
   - docs/_hooks/option_tables.py
+  - docs/_hooks/unit_brackets.py
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: google
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            heading_level: 3
+            members_order: source
+            separate_signature: true
+            show_signature_annotations: true
+            merge_init_into_class: true
+            filters: ["!^_"]
 exclude_docs: |
   _hooks/
 theme:
@@ -28,6 +47,7 @@ nav:
       - "6. Does it walk? Replay in MuJoCo": tutorials/06-does-it-walk.md
       - 7. Compare solvers on your problems: tutorials/07-compare-solvers-at-scale.md
       - 8. Learn the foothold cost from simulated walks: tutorials/08-learn-by-reinforcement.md
+      - 9. Script a parameter sweep: tutorials/09-script-a-sweep.md
   - Solver comparison: solver-comparison.md
   - The foothold cost map: cost-map.md
   - Reference:
@@ -35,6 +55,10 @@ nav:
       - Output files: reference/trajectory-file.md
       - Command line: reference/cli.md
       - Replay results: reference/replay-results.md
+      - Python API:
+          - The front door: reference/api/index.md
+          - Each stage alone: reference/api/stages.md
+          - Errors: reference/api/errors.md
 validation:
   links:
     not_found: warn

@@ -11,12 +11,12 @@ from __future__ import annotations
 import argparse
 import ast
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.errors import ConfigError, UnknownTerrainError
-from hexopt.io.terrain_file import load_terrain
-from hexopt.terrain.heightmap import HeightMap
-from hexopt.terrain.registry import make_terrain, terrain_names
+
+if TYPE_CHECKING:
+    from hexopt.terrain.heightmap import HeightMap
 
 
 def _parse_value(text: str) -> Any:
@@ -94,6 +94,8 @@ def terrain_from_args(args: argparse.Namespace) -> HeightMap:
         InputFileError: the file cannot be loaded.
 
     """
+    from hexopt.terrain.registry import terrain_names  # NumPy: only when a command runs
+
     params = parse_params(getattr(args, "param", None))
     file_options = terrain_file_options(args)
     if args.terrain in terrain_names():
@@ -114,6 +116,9 @@ def open_terrain(name_or_path: str | Path, **options: object) -> HeightMap:
         UnknownTerrainError: neither a terrain name nor an existing file.
 
     """
+    from hexopt.io.terrain_file import load_terrain  # NumPy: only when a command runs
+    from hexopt.terrain.registry import make_terrain, terrain_names
+
     text = str(name_or_path)
     if text in terrain_names():
         return make_terrain(text, **options)

@@ -8,6 +8,7 @@ together with the machine facts (``nproc``, CPU), see :mod:`hexopt.benchmarking`
 from __future__ import annotations
 
 import argparse
+import ast
 import importlib.util
 import json
 import sys
@@ -38,17 +39,51 @@ def _load(name: str, path: Path) -> ModuleType:
     return module
 
 
+def description(path: Path) -> str:
+    """A benchmark's ``DESCRIPTION``, read from its source without running it."""
+    for node in ast.parse(path.read_text()).body:
+        if (
+            isinstance(node, ast.Assign)
+            and any(isinstance(t, ast.Name) and t.id == "DESCRIPTION" for t in node.targets)
+            and isinstance(node.value, ast.Constant)
+            and isinstance(node.value.value, str)
+        ):
+            return node.value.value
+    return path.stem.removeprefix("bench_")
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``hexopt bench`` and one sub-command per benchmark script."""
-    parser = subparsers.add_parser("bench", help="run a benchmark (tests/benchmarks/bench_*.py)")
-    bench_sub = parser.add_subparsers(dest="benchmark", metavar="NAME")
-    for name, path in _benchmark_files().items():
-        module = _load(name, path)
-        sub = bench_sub.add_parser(name, help=getattr(module, "DESCRIPTION", name))
-        module.add_arguments(sub)
-        sub.add_argument("--json", type=Path, help="also write the result to this JSON file")
-        sub.set_defaults(func=_runner(module))
-    parser.set_defaults(func=lambda args: parser.print_help() or 2)
+    """Add ``hexopt bench NAME [OPTIONS]``.
+
+    Building the command line imports no benchmark (they import Pinocchio, CasADi, MuJoCo):
+    the list comes from the file names and each ``DESCRIPTION`` is read from the source; the
+    chosen benchmark is loaded, and its options parsed, only when it runs.
+    """
+    files = _benchmark_files()
+    listing = "\n".join(f"  {name:<10} {description(path)}" for name, path in files.items())
+    parser = subparsers.add_parser(
+        "bench",
+        help="run a benchmark (tests/benchmarks/bench_*.py)",
+        description=f"Run a benchmark; NAME is one of:\n{listing}",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("benchmark", nargs="?", choices=sorted(files), metavar="NAME")
+    parser.add_argument("options", nargs=argparse.REMAINDER, help="the benchmark's options")
+    parser.set_defaults(func=lambda args: _run(parser, files, args))
+
+
+def _run(parser: argparse.ArgumentParser, files: dict[str, Path], args: argparse.Namespace) -> int:
+    """Load the chosen benchmark, parse its options, run it."""
+    if args.benchmark is None:
+        parser.print_help()
+        return 2
+    module = _load(args.benchmark, files[args.benchmark])
+    sub = argparse.ArgumentParser(
+        prog=f"hexopt bench {args.benchmark}", description=getattr(module, "DESCRIPTION", None)
+    )
+    module.add_arguments(sub)
+    sub.add_argument("--json", type=Path, help="also write the result to this JSON file")
+    return _runner(module)(sub.parse_args(args.options))
 
 
 def _runner(module: ModuleType):  # noqa: ANN202 - closure over the benchmark module

@@ -189,8 +189,6 @@ def run_train(args: argparse.Namespace) -> int:
 
 
 def _register_solvers(sub: argparse._SubParsersAction) -> None:
-    from hexopt.comparison.configurations import DEFAULT_CONFIGURATIONS
-
     solvers = sub.add_parser("solvers", help="compare solver configurations on problems (Dask)")
     solvers.add_argument(
         "--problems", nargs="*", default=[], metavar="FILE|GLOB",
@@ -198,8 +196,8 @@ def _register_solvers(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     solvers.add_argument(
         "--solvers", default=None, metavar="LIST",
-        help=f"comma-separated configurations [{','.join(DEFAULT_CONFIGURATIONS)}]; "
-        "`--solvers list` prints them all",
+        help="comma-separated configurations [the default set of "
+        "hexopt.comparison.configurations]; `--solvers list` prints them all",
     )  # fmt: skip
     solvers.add_argument("--repeats", type=int, default=1, help="runs of each pair [1]")
     solvers.add_argument(

@@ -13,7 +13,6 @@ import math
 from pathlib import Path
 
 from hexopt.commands._exit_codes import VERDICT_CODES
-from hexopt.sim.controller import CONTROLLERS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -27,8 +26,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("trajectory", type=Path, help="trajectory file (.npz)")
     parser.add_argument(
         "--controller",
-        choices=CONTROLLERS,
-        default="ff+pd",
+        default="ff+pd",  # checked in run(): naming the choices here would import hexopt.sim
         help="ff+pd (default): torques + PD; pd: PD only (baseline); ff: torques only",
     )
     parser.add_argument("--robot", help="robot to replay on (default: the file's robot)")
@@ -66,8 +64,11 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexopt replay``; returns the exit status."""
     from hexopt.io.trajectory_file import load_trajectory
     from hexopt.robot import load_robot
+    from hexopt.sim.controller import check_controller
     from hexopt.sim.replay import check_robot_matches, replay_model, replay_trajectory
     from hexopt.sim.replay_files import write_replay
+
+    check_controller(args.controller)
 
     trajectory = load_trajectory(args.trajectory)
     robot = load_robot(args.robot or trajectory.robot)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from hexopt.paths import relative_to_repo
 
 
@@ -40,6 +38,8 @@ def tripods(robot) -> list[tuple[str, ...]]:  # noqa: ANN001 - Robot, imported l
 
 def robot_info(robot) -> dict:  # noqa: ANN001 - Robot
     """Everything ``hexopt robot info`` prints, as a plain dict."""
+    import numpy as np
+
     from hexopt.robot.statics import static_stance
 
     q = robot.standing_configuration()
