@@ -5,13 +5,18 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from hexopt.errors import PlanningError
+from hexopt.footsteps.planner import plan_footsteps
+from hexopt.footsteps.search import Goal
+from hexopt.footsteps.walker import LegGeometry
+from hexopt.gait import make_gait
+from hexopt.io.atomic import ensure_output_dir
 from hexopt.pipeline.problem import Problem
+from hexopt.progress import progress_bar
 
 
 def _tqdm_bar(progress: bool) -> Any:
     """The footstep search's progress bar (one tick per phase searched)."""
-    from hexopt.progress import progress_bar
-
     return progress_bar(desc="footsteps", unit="phase", disable=not progress, leave=False)
 
 
@@ -26,11 +31,6 @@ def plan_problem_footsteps(
             the picture's path (nothing is drawn unless it is called).
 
     """
-    from hexopt.errors import PlanningError
-    from hexopt.footsteps.search import Goal
-    from hexopt.footsteps.walker import LegGeometry
-    from hexopt.gait import make_gait
-
     options = problem.planner
     body_height = problem.robot.body_height
     if body_height is None:
@@ -46,8 +46,7 @@ def plan_problem_footsteps(
             furthest, message = error.furthest, error.message
 
             def draw_failure(folder: Path) -> Path:
-                from hexopt.footsteps.plot import plot_failure
-                from hexopt.io.atomic import ensure_output_dir
+                from hexopt.footsteps.plot import plot_failure  # matplotlib: only on failure
 
                 return Path(
                     plot_failure(
@@ -78,8 +77,6 @@ def _search(
     progress: bool,
 ) -> Any:
     """Call :func:`hexopt.footsteps.planner.plan_footsteps` with a progress bar."""
-    from hexopt.footsteps.planner import plan_footsteps
-
     with _tqdm_bar(progress) as bar:
         return plan_footsteps(
             terrain,

@@ -107,6 +107,7 @@ def check_replay_possible(terrain: HeightMap, plan: FootstepPlan) -> None:
         TerrainError: see :func:`hexopt.sim.heightfield.check_representable`.
 
     """
+    # hexopt.sim is imported where used: it loads MuJoCo, which a run without replay never needs.
     from hexopt.sim.heightfield import check_representable
     from hexopt.sim.options import SimOptions
 

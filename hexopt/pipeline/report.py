@@ -9,6 +9,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexopt.benchmarking import machine_facts
+from hexopt.pipeline.replay_stage import VERDICTS, replay_note, replay_verdict
+
 if TYPE_CHECKING:
     from hexopt.footsteps.plan import FootstepPlan
     from hexopt.pipeline.problem import Problem
@@ -81,8 +84,6 @@ def trajectory_summary(
     ``replay`` is the replay's figures (``ReplayOutcome.to_dict()``), None when not replayed;
     it decides between ``verified-walks`` and ``verified-fails-in-simulation``.
     """
-    from hexopt.pipeline.replay_stage import replay_verdict
-
     converged, verified = outcome.converged, outcome.verified
     verdict = (
         "verified"
@@ -142,8 +143,6 @@ def run_report(
     ``problem`` (None for ``hexopt optimize``), ``summary``, ``stages`` (name, seconds, note),
     ``solver`` (statistics), ``verification`` (every check) and ``machine``.
     """
-    from hexopt.benchmarking import machine_facts
-
     about = None
     if problem is not None:
         about = {
@@ -198,15 +197,11 @@ def format_summary(result: PlanResult, written: WrittenRun | None = None) -> str
         + ("passed " + f"({checks} checks)" if not failed else "FAILED: " + ", ".join(failed))
     )
     if result.replay is not None:
-        from hexopt.pipeline.replay_stage import replay_note
-
         renderer = None if written is None or written.replay is None else written.replay.video
         video = f"; replay.gif rendered by {renderer}" if renderer else ""
         lines.append(f"replay     {replay_note(result.replay)} (MuJoCo, ff+pd{video})")
     if written is not None:
         lines.append(f"output     {written.out_dir}/ ({', '.join(written.files)})")
-    from hexopt.pipeline.replay_stage import VERDICTS
-
     verdict = VERDICTS[result.verdict]
     lines.append(f"verdict    {verdict}")
     return "\n".join(lines)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 from hexopt.errors import ConfigError
 from hexopt.io.atomic import write_json_atomic
+from hexopt.io.terrain_file import save_terrain
 from hexopt.pipeline.clock import StageClock
 from hexopt.pipeline.outputs import prepare_output, publish, staging_dir
 from hexopt.pipeline.replay_stage import ReplayFiles, ReplayOutcome, replay_verdict
@@ -178,7 +179,7 @@ class PlanResult:
         with staging_dir(folder) as staged:
             replayed = self._write_files(staged, clock, video=pictures == "all")
             if pictures != "none":
-                from hexopt.viz.gallery import render_pictures
+                from hexopt.viz.gallery import render_pictures  # matplotlib, plotly: if asked
 
                 with clock.stage("pictures") as note:
                     made = render_pictures(
@@ -197,8 +198,6 @@ class PlanResult:
 
     def _write_files(self, staged: Path, clock: StageClock, *, video: bool) -> ReplayFiles | None:
         """The data files (trajectory, replay, plan, cost map, terrain) into ``staged``."""
-        from hexopt.io.terrain_file import save_terrain
-
         with clock.stage("files") as note:
             self.outcome.write(staged)
             replayed = None if self.replay is None else self.replay.write(staged, video=video)

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from contextlib import AbstractContextManager
 from typing import TYPE_CHECKING
 
+from hexopt.learning import compute_costmap
 from hexopt.pipeline.clock import StageClock
 from hexopt.pipeline.footsteps import plan_problem_footsteps
 from hexopt.pipeline.plausibility import check_endpoints, check_heights, standing_feet
@@ -19,6 +20,9 @@ from hexopt.pipeline.problem import Problem
 from hexopt.pipeline.replay_stage import check_replay_possible, replay_in_memory, replay_note
 from hexopt.pipeline.report import count_steps
 from hexopt.pipeline.result import PlanResult
+from hexopt.pipeline.trajectory import optimize_and_verify
+from hexopt.robot import load_robot
+from hexopt.robot.check import check_gait
 
 if TYPE_CHECKING:
     from hexopt.terrain.heightmap import HeightMap
@@ -55,11 +59,6 @@ def run_pipeline(
         HexoptError: any stage's input error.
 
     """
-    from hexopt.learning import compute_costmap
-    from hexopt.pipeline.trajectory import optimize_and_verify
-    from hexopt.robot import load_robot
-    from hexopt.robot.check import check_gait
-
     clock = StageClock(echo or (lambda line: None), total=6 + int(replay), ticking=progress)
     with clock.stage("terrain") as note:
         if terrain is None:

@@ -20,8 +20,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from hexopt.io.atomic import write_bytes_atomic
+from hexopt.io.atomic import (
+    check_output_dir,
+    ensure_output_dir,
+    write_bytes_atomic,
+    write_json_atomic,
+)
 from hexopt.io.trajectory_file import Trajectory, decode_trajectory, encode_trajectory
+from hexopt.pipeline.clock import StageClock
+from hexopt.pipeline.report import run_report, trajectory_summary
+from hexopt.verify.provenance import stamp
+from hexopt.verify.verify import verify_trajectory
 
 if TYPE_CHECKING:
     from hexopt.footsteps.plan import FootstepPlan
@@ -121,6 +130,7 @@ def optimize_and_verify(
         ConfigError, SolverNotFoundError: see :func:`hexopt.trajopt.optimize.optimize_plan`.
 
     """
+    # Imported here: CasADi, which the pipeline's other users (hexopt footsteps) never need.
     from hexopt.trajopt.optimize import optimize_plan
 
     timed = stage or (lambda name: nullcontext({}))
@@ -142,9 +152,6 @@ def verify_result(
     problem_file: str | Path | None = None,
 ) -> TrajectoryOutcome:
     """Stamp, encode, read back and verify the trajectory of an optimiser's ``result``."""
-    from hexopt.verify.provenance import stamp
-    from hexopt.verify.verify import verify_trajectory
-
     stamped = stamp(result.trajectory, robot, problem_file)  # robot and problem hashes
     data = encode_trajectory(stamped)
     trajectory = decode_trajectory(data, "<trajectory in memory>")
@@ -186,10 +193,6 @@ def optimize_to_folder(
             nothing, so an interrupted solve leaves no folder).
 
     """
-    from hexopt.io.atomic import check_output_dir, ensure_output_dir, write_json_atomic
-    from hexopt.pipeline.clock import StageClock
-    from hexopt.pipeline.report import run_report, trajectory_summary
-
     check_output_dir(out_dir)
     clock = StageClock(lambda line: None, total=2)
     outcome = optimize_and_verify(plan, terrain, robot, options, twin=twin, stage=clock.stage)
