@@ -98,6 +98,32 @@ def test_write_replaces_stale_outputs(short_walk, tmp_path):
     assert set(written.files) == DATA_FILES
 
 
+def test_no_way_to_the_goal_raises_and_draws_only_when_asked(tmp_path):
+    """A trench wider than any stride: hexopt.plan raises PlanningError and writes nothing; the
+    error draws the furthest state into a folder only when its draw_failure is called (what
+    `hexopt plan` does for search_failed.png)."""
+    import numpy as np
+
+    x = np.arange(-0.5, 1.6 + 1e-9, 0.01)
+    y = np.arange(-0.6, 0.6 + 1e-9, 0.01)
+    gx, _ = np.meshgrid(x, y)
+    heights = np.where(np.abs(gx - 0.8) < 0.25, -0.2, 0.0)
+    trench = hexopt.HeightMap(heights, 0.01, (x[0], y[0]), name="trench")
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    before = Path.cwd()
+    os.chdir(cwd)
+    try:
+        with pytest.raises(hexopt.PlanningError, match="no path to the goal") as info:
+            hexopt.plan(problems_dir() / "flat.toml", terrain=trench, goal=(1.2, 0.0))
+    finally:
+        os.chdir(before)
+    assert listing(cwd) == []
+    assert info.value.draw_failure is not None
+    picture = info.value.draw_failure(tmp_path / "out")
+    assert picture == tmp_path / "out" / "search_failed.png" and picture.stat().st_size > 0
+
+
 def test_unknown_option_is_a_config_error_naming_it():
     """An option that is no field of [trajopt], [planner] or [gait] is refused before any work."""
     with pytest.raises(hexopt.ConfigError, match="knots_per_phse"):
