@@ -11,9 +11,12 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.commands._terrain_options import add_terrain_file_options
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -102,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _setup(problem: Any, robot: Any) -> tuple[Any, Any, Any, tuple[float, float, float]]:
+def _setup(problem: Any, robot: Robot) -> tuple[Any, Any, Any, tuple[float, float, float]]:
     """Search geometry, gait, goal and start of a problem."""
     from hexopt.footsteps.search import Goal
     from hexopt.footsteps.walker import LegGeometry

@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING, Any
 
 from hexopt.paths import relative_to_repo
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -21,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=lambda args: parser.print_help() or 2)
 
 
-def tripods(robot) -> list[tuple[str, ...]]:  # noqa: ANN001 - Robot, imported lazily
+def tripods(robot: Robot) -> list[tuple[str, ...]]:
     """Return the two alternating tripods of a six-legged robot (by hip side and x), else []."""
     if len(robot.leg_names) != 6:
         return []
@@ -36,7 +40,7 @@ def tripods(robot) -> list[tuple[str, ...]]:  # noqa: ANN001 - Robot, imported l
     return [first, second]
 
 
-def robot_info(robot) -> dict:  # noqa: ANN001 - Robot
+def robot_info(robot: Robot) -> dict[str, Any]:
     """Everything ``hexopt robot info`` prints, as a plain dict."""
     import numpy as np
 

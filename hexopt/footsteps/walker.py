@@ -9,7 +9,7 @@ cached per robot and body height, so repeated plans do not redo the IK sampling.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,6 +17,9 @@ from numpy.typing import NDArray
 from hexopt.errors import ConfigError
 from hexopt.footsteps.reach import ReachMap
 from hexopt.gait.schedule import leg_layout
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 #: Half size (x, y, z) [m] of each leg's reachable-region grid around its nominal foot.
 REACH_HALF_EXTENT = (0.2, 0.15, 0.1)
@@ -101,7 +104,7 @@ class LegGeometry:
 
     @staticmethod
     def from_robot(
-        robot: Any, body_height: float | None = None, resolution: float = 0.01
+        robot: Robot, body_height: float | None = None, resolution: float = 0.01
     ) -> LegGeometry:
         """Take the search's view of ``robot`` (a :class:`hexopt.robot.Robot`).
 
@@ -150,7 +153,7 @@ class LegGeometry:
 
 
 def _com_jacobians(
-    robot: Any, q: NDArray[np.float64], feet: NDArray[np.float64], step: float = 0.01
+    robot: Robot, q: NDArray[np.float64], feet: NDArray[np.float64], step: float = 0.01
 ) -> NDArray[np.float64]:
     """``[n_legs, 3, 3]`` d(base-frame CoM)/d(base-frame foot) by central differences."""
     base = np.asarray(q[:3], dtype=float)

@@ -52,12 +52,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexopt.errors import ConfigError, TerrainError
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 SNAKE_MONSTER_FOOT_RADIUS = 0.0254  # [m], Snake Monster's spherical foot
 SNAKE_MONSTER_MU = 0.9  # rubber foot on rock
@@ -149,7 +152,7 @@ class OracleConfig:
         return cls(**values)
 
 
-def robot_oracle_config(robot: Any = "snake_monster", **overrides: float) -> OracleConfig:
+def robot_oracle_config(robot: Robot | str = "snake_monster", **overrides: float) -> OracleConfig:
     """Oracle settings with the foot radius and μ of a robot description.
 
     Args:

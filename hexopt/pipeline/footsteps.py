@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.errors import PlanningError
 from hexopt.footsteps.planner import plan_footsteps
@@ -14,6 +14,14 @@ from hexopt.io.atomic import ensure_output_dir
 from hexopt.pipeline.problem import Problem
 from hexopt.progress import progress_bar
 
+if TYPE_CHECKING:
+    from hexopt.footsteps.options import PlannerOptions
+    from hexopt.footsteps.plan import FootstepPlan
+    from hexopt.gait.schedule import Gait
+    from hexopt.learning.costmap import CostMap
+    from hexopt.robot.robot import Robot
+    from hexopt.terrain.heightmap import HeightMap
+
 
 def _tqdm_bar(progress: bool) -> Any:
     """The footstep search's progress bar (one tick per phase searched)."""
@@ -21,8 +29,8 @@ def _tqdm_bar(progress: bool) -> Any:
 
 
 def plan_problem_footsteps(
-    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool
-) -> Any:
+    problem: Problem, terrain: HeightMap, costmap: CostMap, robot: Robot, progress: bool
+) -> FootstepPlan:
     """Run the footstep search with the problem's start, goal, gait and planner options.
 
     Raises:
@@ -57,7 +65,7 @@ def plan_problem_footsteps(
                         goal=goal,
                         leg_names=geom.leg_names,
                         message=message,
-                        valid=getattr(costmap, "valid", None),
+                        valid=costmap.valid,
                     )
                 )
 
@@ -66,22 +74,22 @@ def plan_problem_footsteps(
 
 
 def _search(
-    terrain: Any,
-    costmap: Any,
-    geom: Any,
-    gait: Any,
+    terrain: HeightMap,
+    costmap: CostMap,
+    geom: LegGeometry,
+    gait: Gait,
     start: tuple[float, float, float],
-    goal: Any,
-    options: Any,
+    goal: Goal,
+    options: PlannerOptions,
     problem: Problem,
     progress: bool,
-) -> Any:
+) -> FootstepPlan:
     """Call :func:`hexopt.footsteps.planner.plan_footsteps` with a progress bar."""
     with _tqdm_bar(progress) as bar:
         return plan_footsteps(
             terrain,
             costmap.cost,
-            getattr(costmap, "valid", None),
+            costmap.valid,
             geom,
             gait,
             start,

@@ -8,7 +8,7 @@ rejected with the numbers and the fix, instead of going into minutes of NLP.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,6 +16,7 @@ from hexopt.errors import TerrainError
 
 if TYPE_CHECKING:
     from hexopt.pipeline.problem import Problem
+    from hexopt.robot.robot import Robot
     from hexopt.terrain.heightmap import HeightMap
 
 #: Largest height span (max - min) of a map, in robot sizes.
@@ -24,14 +25,14 @@ SPAN_FACTOR = 20.0
 OFFSET_FACTOR = 100.0
 
 
-def robot_size(robot: Any) -> float:
+def robot_size(robot: Robot) -> float:
     """A robot's size [m]: the larger of its standing body height and its feet's reach."""
     feet = np.asarray(robot.nominal_feet_in_base, dtype=float)
     reach = float(np.max(np.linalg.norm(feet[:, :2], axis=1)))
     return max(float(robot.nominal_body_height), reach)
 
 
-def check_heights(terrain: Any, robot: Any) -> None:
+def check_heights(terrain: HeightMap, robot: Robot) -> None:
     """Reject heights out of proportion to the robot.
 
     The span (max - min) must be at most :data:`SPAN_FACTOR` robot sizes and the median height
@@ -59,7 +60,7 @@ def check_heights(terrain: Any, robot: Any) -> None:
         )
 
 
-def standing_feet(robot: Any) -> np.ndarray:
+def standing_feet(robot: Robot) -> np.ndarray:
     """``[n_feet, 2]`` horizontal positions [m] of the standing robot's feet in its base frame."""
     feet = robot.nominal_feet_in_base
     feet = np.asarray(feet() if callable(feet) else feet, dtype=float)

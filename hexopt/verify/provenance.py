@@ -18,11 +18,14 @@ from __future__ import annotations
 import hashlib
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.io.problem_file import read_problem_toml
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.verify.physics import PhysicsLimits
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def file_sha256(path: str | Path) -> str:
@@ -30,7 +33,7 @@ def file_sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def robot_sha256(robot: Any) -> str:
+def robot_sha256(robot: Robot) -> str:
     """SHA-256 (hex) over the robot's description files: URDF, ``robot.toml``, SRDF."""
     description = robot.description
     digest = hashlib.sha256()
@@ -39,7 +42,7 @@ def robot_sha256(robot: Any) -> str:
     return digest.hexdigest()
 
 
-def stamp(trajectory: Trajectory, robot: Any, problem_file: str | Path | None) -> Trajectory:
+def stamp(trajectory: Trajectory, robot: Robot, problem_file: str | Path | None) -> Trajectory:
     """Return ``trajectory`` with the hashes of its robot and problem file recorded."""
     provenance = {"robot_sha256": robot_sha256(robot)}
     if problem_file is not None and Path(problem_file).is_file():
@@ -61,7 +64,7 @@ def problem_settings(path: str | Path) -> dict[str, Any]:
     return table if isinstance(table, dict) else {}
 
 
-def robot_notes(trajectory: Trajectory, robot: Any) -> list[str]:
+def robot_notes(trajectory: Trajectory, robot: Robot) -> list[str]:
     """Whether the robot's description is the one the file was made with."""
     recorded = trajectory.provenance.get("robot_sha256")
     if not recorded:
@@ -76,7 +79,7 @@ def robot_notes(trajectory: Trajectory, robot: Any) -> list[str]:
 
 def trusted_limits(
     trajectory: Trajectory,
-    robot: Any,
+    robot: Robot,
     *,
     settings: Any = None,
     problem: str | Path | None = None,

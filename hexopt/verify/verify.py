@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,6 +23,9 @@ from hexopt.verify.kinematics import evaluate_grid, foot_frame_ids, resample
 from hexopt.verify.physics import PhysicsLimits, reconcile
 from hexopt.verify.provenance import robot_notes, trusted_limits
 from hexopt.verify.report import Check, VerificationReport
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 GRAVITY = 9.81
 WRENCH_REL_TOL = 1e-4  # base-wrench residual ≤ 1e-4·m·g (issue 5)
@@ -38,7 +41,7 @@ FOOTHOLD_TOL = 1e-3  # footholds on the terrain surface [m]
 def verify_trajectory(
     trajectory: Trajectory | str | Path,
     *,
-    robot: Any = None,
+    robot: Robot | None = None,
     settings: Any = None,
     problem: str | Path | None = None,
     dense_per_interval: int = 20,
@@ -192,7 +195,7 @@ def loaded_feet(contact: np.ndarray) -> np.ndarray:
     return out
 
 
-def _check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
+def _check_robot_matches(robot: Robot, trajectory: Trajectory) -> None:
     for label, mine, theirs in (
         ("joints", tuple(robot.joint_names), tuple(trajectory.joint_names)),
         ("feet", tuple(robot.foot_frames), tuple(trajectory.foot_names)),
@@ -224,7 +227,7 @@ def _terrain_height(trajectory: Trajectory, points: np.ndarray) -> np.ndarray:
 
 def _dense_checks(
     trajectory: Trajectory,
-    robot: Any,
+    robot: Robot,
     foot_ids: list[int],
     per: int,
     v_lim: np.ndarray,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,6 +16,9 @@ from hexopt.viz.skeleton import leg_joint_groups
 from hexopt.viz.style import save_figure
 from hexopt.viz.topview import plot_top_view
 from hexopt.viz.view3d import build_view3d, write_view3d
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def plan_footholds(plan: Any) -> np.ndarray:
@@ -33,7 +36,7 @@ def render_pictures(
     costmap: Any,
     plan: Any,
     trajectory: Any,
-    robot: Any,
+    robot: Robot,
     problem: Any = None,
     *,
     animated: bool = True,

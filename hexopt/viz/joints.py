@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -18,6 +18,9 @@ from numpy.typing import NDArray
 from hexopt.errors import ConfigError
 from hexopt.viz.data import TrajectoryData, swing_intervals
 from hexopt.viz.style import JOINT_COLOURS, SWING_SHADE, new_figure, paper_style, save_figure
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,7 +56,7 @@ class JointLimits:
         )
 
     @staticmethod
-    def from_robot(robot: Any) -> JointLimits:
+    def from_robot(robot: Robot) -> JointLimits:
         """Read ``q_lower``, ``q_upper``, ``v_max``, ``tau_max`` of a hexopt Robot."""
         return JointLimits(
             np.asarray(robot.q_lower, dtype=float),
