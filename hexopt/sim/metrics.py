@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -32,6 +32,9 @@ from numpy.typing import NDArray
 
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.sim.contacts import base_tilt
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 MIN_STANCE_SAMPLES = 5  # a planned stance starting fewer samples before the end is not judged
 
@@ -110,7 +113,7 @@ class ReplayMetrics:
         return out
 
 
-def fallen(sim: Any, data: Any, robot: Any, fall: FallCriteria) -> bool:
+def fallen(sim: Any, data: Any, robot: Robot, fall: FallCriteria) -> bool:
     """Whether the simulated robot in ``data`` has fallen (see :class:`FallCriteria`)."""
     if base_tilt(data, sim.base_body) > fall.max_tilt:
         return True
@@ -174,7 +177,7 @@ def stance_slip(
 
 def replay_metrics(
     trajectory: Trajectory,
-    robot: Any,
+    robot: Robot,
     arrays: dict[str, NDArray[Any]],
     fell: bool,
     criteria: WalkCriteria | None = None,

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco  # (hexopt.sim's __init__ chose the offscreen GL backend first)
 import numpy as np
@@ -36,12 +36,15 @@ from hexopt.sim.heightfield import height_field
 from hexopt.sim.options import SimOptions
 from hexopt.terrain.heightmap import HeightMap
 
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
+
 INERTIA_FLOOR = 1e-9  # [kg m^2]
 TERRAIN_GEOM = "terrain"
 ROBOT_GROUP = 2  # contype bit of the robot's foot spheres; the terrain has conaffinity 2
 
 
-def _urdf_without_meshes(robot: Any) -> str:
+def _urdf_without_meshes(robot: Robot) -> str:
     """The robot's URDF as text, without visuals or mesh collisions, with valid inertias."""
     root = ET.parse(robot.urdf_path).getroot()
     for link in root.findall("link"):
@@ -75,7 +78,7 @@ def _lift_inertia(element: ET.Element) -> None:
         element.set(key, repr(float(lifted[i, j])))
 
 
-def sphere_centre_in_foot(robot: Any, foot_frame_id: int) -> NDArray[np.float64]:
+def sphere_centre_in_foot(robot: Robot, foot_frame_id: int) -> NDArray[np.float64]:
     """Centre of the foot sphere in the foot frame [m].
 
     The foot frame's origin is the point touching flat ground in the nominal standing posture
@@ -107,7 +110,7 @@ class SimModel:
     """
 
     model: Any
-    robot: Any
+    robot: Robot
     terrain: HeightMap
     options: SimOptions
     qpos_index: NDArray[np.int64]
@@ -158,7 +161,7 @@ class SimModel:
         mujoco.mj_forward(self.model, data)
 
 
-def _add_robot(spec: Any, robot: Any) -> None:
+def _add_robot(spec: Any, robot: Robot) -> None:
     spec.compiler.fusestatic = True  # one MuJoCo body per Pinocchio joint
     spec.compiler.discardvisual = False
     base = spec.worldbody.first_body()
@@ -237,7 +240,7 @@ def _add_terrain(
     light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
 
 
-def _apply_options(spec: Any, robot: Any, options: SimOptions) -> None:
+def _apply_options(spec: Any, robot: Robot, options: SimOptions) -> None:
     spec.option.timestep = options.timestep
     spec.option.integrator = {
         "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -265,7 +268,7 @@ def _apply_options(spec: Any, robot: Any, options: SimOptions) -> None:
 
 
 def build_sim_model(
-    robot: Any,
+    robot: Robot,
     terrain: HeightMap,
     options: SimOptions | None = None,
     *,

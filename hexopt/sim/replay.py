@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -31,6 +31,9 @@ from hexopt.sim.controller import (
 from hexopt.sim.metrics import FallCriteria, ReplayMetrics, fallen, replay_metrics
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 RECORD_INTERVAL = 0.005  # [s]
 FALL_CHECK_EVERY = 2  # recorded samples between two fall checks (10 ms)
@@ -81,7 +84,7 @@ class ReplayResult:
         return self.simulated_time / max(self.wall_time, 1e-9)
 
 
-def check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
+def check_robot_matches(robot: Robot, trajectory: Trajectory) -> None:
     """Refuse a trajectory made for another robot.
 
     Raises:
@@ -100,7 +103,9 @@ def check_robot_matches(robot: Any, trajectory: Trajectory) -> None:
         )
 
 
-def replay_model(robot: Any, trajectory: Trajectory, options: SimOptions | None = None) -> SimModel:
+def replay_model(
+    robot: Robot, trajectory: Trajectory, options: SimOptions | None = None
+) -> SimModel:
     """The MuJoCo model to replay ``trajectory`` on (its terrain, checked at its footholds).
 
     Raises:
@@ -121,7 +126,7 @@ def _references(trajectory: Trajectory, times: NDArray[np.float64], nj: int) -> 
 
 def replay_trajectory(
     trajectory: Trajectory,
-    robot: Any,
+    robot: Robot,
     *,
     controller: str = "ff+pd",
     gains: ReplayGains | None = None,

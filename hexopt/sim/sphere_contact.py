@@ -19,7 +19,7 @@ The surface is sampled on a local grid (:data:`SAMPLE_STEP`) around each sphere.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -28,6 +28,9 @@ from numpy.typing import NDArray
 from hexopt.io.trajectory_file import Trajectory
 from hexopt.sim.model import sphere_centre_in_foot
 from hexopt.terrain.heightmap import HeightMap
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 SAMPLE_STEP = 0.002  # [m] spacing of the surface samples around a sphere
 BATCH = 200  # spheres searched at once
@@ -100,7 +103,7 @@ def closest_surface_points(
 
 
 def sphere_contact_report(
-    trajectory: Trajectory, robot: Any, stride: int = STRIDE
+    trajectory: Trajectory, robot: Robot, stride: int = STRIDE
 ) -> SphereContactReport:
     """Measure the planned spheres against the terrain at every ``stride``-th dense sample."""
     dense = trajectory.dense

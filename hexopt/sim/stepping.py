@@ -49,7 +49,7 @@ import copy
 import math
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -61,6 +61,9 @@ from hexopt.footsteps.support import stability_margins
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
 from hexopt.terrain.heightmap import HeightMap
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 #: MuJoCo settings of the step simulator: :class:`SimOptions` defaults, any cell twist allowed.
 STEPPING_SIM = SimOptions(max_twist=1.0)
@@ -199,7 +202,7 @@ class SteppingEnv:
 
     def __init__(
         self,
-        robot: Any,
+        robot: Robot,
         terrain: HeightMap,
         options: SteppingOptions | None = None,
         sim_options: SimOptions | None = None,
@@ -376,7 +379,7 @@ class StepSimulator:
         self.opt = options or SteppingOptions()
         self._pool = ThreadPoolExecutor(max_workers=self.opt.workers)
 
-    def make_env(self, robot: Any, terrain: HeightMap) -> SteppingEnv:
+    def make_env(self, robot: Robot, terrain: HeightMap) -> SteppingEnv:
         """A new environment of ``robot`` on ``terrain``."""
         return SteppingEnv(robot, terrain, self.opt)
 

@@ -34,7 +34,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -49,6 +49,9 @@ from hexopt.sim.metrics import FallCriteria, fallen
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
 from hexopt.terrain.heightmap import HeightMap
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -134,7 +137,7 @@ class StepSimulator:
 
     def __init__(
         self,
-        robot: Any,
+        robot: Robot,
         terrain: HeightMap,
         n_envs: int = 1,
         *,

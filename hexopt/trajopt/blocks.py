@@ -7,7 +7,7 @@ under which name.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,6 +19,9 @@ from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
 from hexopt.trajopt.stage import MAX_EDGES, KnotRows
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 ROTATION_BOUND = 1.0  # [rad] largest orientation change from the guess (keeps the chart valid)
 INF = np.inf
@@ -68,7 +71,7 @@ def interval_swing_fraction(schedule: KnotSchedule, k: int, i: int, frac: float)
 
 
 def knot_parameters(
-    robot: Any, terrain: HeightMap, schedule: KnotSchedule, guess: InitialGuess, mu: float
+    robot: Robot, terrain: HeightMap, schedule: KnotSchedule, guess: InitialGuess, mu: float
 ) -> NDArray[np.float64]:
     """``[n_p, N]`` knot parameters (layout of :func:`hexopt.trajopt.stage.knot_function`)."""
     n, nf = schedule.contact.shape
@@ -102,7 +105,7 @@ def _polygon(schedule: KnotSchedule, k: int) -> tuple[NDArray[np.float64], NDArr
 
 def knot_row_bounds(
     layout: KnotRows,
-    robot: Any,
+    robot: Robot,
     schedule: KnotSchedule,
     options: TrajoptOptions,
     weight: float,
@@ -190,7 +193,7 @@ def _step_height_bound(
 
 
 def interval_row_bounds(
-    robot: Any, schedule: KnotSchedule, options: TrajoptOptions
+    robot: Robot, schedule: KnotSchedule, options: TrajoptOptions
 ) -> list[list[Row]]:
     """Per interval: the integration rows and the swing-clearance samples that apply."""
     n, nf = schedule.contact.shape
@@ -224,7 +227,7 @@ def interval_row_bounds(
 
 
 def variable_bounds(
-    robot: Any,
+    robot: Robot,
     schedule: KnotSchedule,
     guess: InitialGuess,
     weight: float,

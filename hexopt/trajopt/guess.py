@@ -7,7 +7,7 @@ The guess configurations are also the references ``q_ref`` of the NLP's local co
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -15,6 +15,9 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from hexopt.trajopt.schedule import KnotSchedule
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 GRAVITY = 9.81
 
@@ -60,7 +63,7 @@ def static_forces(
     return (np.linalg.pinv(rows) @ wrench).reshape(n, 3)
 
 
-def initial_guess(robot: Any, schedule: KnotSchedule) -> InitialGuess:
+def initial_guess(robot: Robot, schedule: KnotSchedule) -> InitialGuess:
     """Guess the trajectory from the plan's schedule.
 
     Args:

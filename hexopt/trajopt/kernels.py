@@ -22,7 +22,7 @@ approximation).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 
@@ -36,6 +36,9 @@ from hexopt.trajopt.stage import (
     knot_function,
     knot_points_function,
 )
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -89,7 +92,7 @@ def _hessian(
 
 
 def symbolic_kernels(
-    robot: Any, twin: Any, terrain: HeightMap, options: TrajoptOptions
+    robot: Robot, twin: Any, terrain: HeightMap, options: TrajoptOptions
 ) -> StageKernels:
     """The SX kernels (terrain inline for ``kernels = "sx"``, as data otherwise)."""
     inline = options.kernels == "sx"

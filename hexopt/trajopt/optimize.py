@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from hexopt.trajopt.output import decode, make_trajectory
 from hexopt.trajopt.schedule import knot_schedule
 from hexopt.trajopt.solvers import SolverOutput, make_solver, run_solver
 from hexopt.trajopt.transcription import WalkingNLP, build_nlp
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 VIOLATION_THRESHOLD = 1.0  # rows violated by more than their scale count as violated
 
@@ -146,7 +149,7 @@ class PreparedProblem:
 def prepare_problem(
     plan: FootstepPlan,
     terrain: HeightMap,
-    robot: Any,
+    robot: Robot,
     options: TrajoptOptions,
     *,
     twin: Any = None,
@@ -180,7 +183,7 @@ def prepare_problem(
 def finish(
     prepared: PreparedProblem,
     out: SolverOutput,
-    robot: Any,
+    robot: Robot,
     terrain: HeightMap,
     options: TrajoptOptions,
 ) -> TrajoptResult:
@@ -232,7 +235,7 @@ def finish(
 def optimize_plan(
     plan: FootstepPlan,
     terrain: HeightMap,
-    robot: Any,
+    robot: Robot,
     options: TrajoptOptions | None = None,
     *,
     twin: Any = None,

@@ -10,7 +10,7 @@ Dense torques are the joint rows of ``RNEA − Σ Jᵀf`` with those forces.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,6 +23,9 @@ from hexopt.trajopt.dense_forces import distribute_forces
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
 from hexopt.trajopt.transcription import WalkingNLP
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def decode(nlp: WalkingNLP, w: NDArray[np.float64], n_feet: int) -> dict[str, NDArray[np.float64]]:
@@ -84,7 +87,7 @@ def _frame_quantities(
 
 
 def dense_grid(
-    robot: Any,
+    robot: Robot,
     knots: TrajectoryGrid,
     per_interval: int,
     terrain: HeightMap,
@@ -132,7 +135,7 @@ def dense_grid(
 
 
 def make_trajectory(
-    robot: Any,
+    robot: Robot,
     terrain: HeightMap,
     schedule: KnotSchedule,
     decoded: dict[str, NDArray[np.float64]],
@@ -183,7 +186,7 @@ def trajectory_settings(options: TrajoptOptions, friction: str | None = None) ->
 
 
 def assemble_trajectory(
-    robot: Any,
+    robot: Robot,
     knots: TrajectoryGrid,
     terrain: HeightMap,
     mu: float,

@@ -16,7 +16,7 @@ Knot rows (in this order, ``nf`` feet, ``nj`` joints): ``dynamics_base`` (6, /mÂ
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -24,6 +24,9 @@ import numpy as np
 from hexopt.trajopt.chart import from_chart, to_chart
 from hexopt.trajopt.ground import InterpolantGround, LocalQuadraticGround
 from hexopt.trajopt.options import TrajoptOptions
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 Ground = InterpolantGround | LocalQuadraticGround
 
@@ -80,7 +83,7 @@ def knot_parameter_size(nq: int, nf: int) -> int:
     return nq + 9 * nf + 2 * MAX_EDGES + nf + 3 * nf + nf + 1
 
 
-def knot_function(robot: Any, twin: Any, ground: Ground, options: TrajoptOptions) -> ca.Function:
+def knot_function(robot: Robot, twin: Any, ground: Ground, options: TrajoptOptions) -> ca.Function:
     """``(w_k, p_k, t_k) -> (rows, costs, residuals)`` of one knot.
 
     The parameter ``p_k`` is ``[q_ref (nq), normals (3 nf), tangents t1 (3 nf), t2 (3 nf),
@@ -161,7 +164,7 @@ def knot_function(robot: Any, twin: Any, ground: Ground, options: TrajoptOptions
     )  # fmt: skip
 
 
-def knot_points_function(robot: Any, twin: Any) -> ca.Function:
+def knot_points_function(robot: Robot, twin: Any) -> ca.Function:
     """``(w_k, p_k) -> xy [2 nf]``: where the feet are at a knot (the terrain data's points)."""
     nq, nv = robot.nq, robot.nv
     nf = len(robot.leg_names)
@@ -171,7 +174,7 @@ def knot_points_function(robot: Any, twin: Any) -> ca.Function:
     return ca.Function("knot_points", [w, p], [ca.vec(feet[:2, :])], ["w", "p"], ["xy"])
 
 
-def interval_points_function(robot: Any, twin: Any, options: TrajoptOptions) -> ca.Function:
+def interval_points_function(robot: Robot, twin: Any, options: TrajoptOptions) -> ca.Function:
     """``(w_k, p) -> xy [2 nf Ã— swing_samples]``: the feet at the interval's clearance samples."""
     nq, nv = robot.nq, robot.nv
     nf = len(robot.leg_names)
@@ -194,7 +197,7 @@ def _sample_feet(twin: Any, w0: Any, p: Any, nq: int, nv: int, m: int) -> list[A
 
 
 def interval_function(
-    robot: Any, twin: Any, ground: Ground, options: TrajoptOptions
+    robot: Robot, twin: Any, ground: Ground, options: TrajoptOptions
 ) -> ca.Function:
     """``(w_k, w_k+1, p, t) -> (rows, force_rate, residual)`` of one interval.
 

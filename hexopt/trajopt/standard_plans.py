@@ -7,7 +7,7 @@ well-posed problems independent of the footstep planner.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,6 +17,9 @@ from hexopt.footsteps.plan import BodyPose, FootstepPlan, Phase
 from hexopt.gait import swing_groups
 from hexopt.terrain.heightmap import HeightMap
 
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
+
 
 def _on_terrain(terrain: HeightMap, points: NDArray[np.float64]) -> NDArray[np.float64]:
     out = np.array(points, dtype=float)
@@ -25,7 +28,7 @@ def _on_terrain(terrain: HeightMap, points: NDArray[np.float64]) -> NDArray[np.f
 
 
 def tripod_walk_plan(
-    robot: Any,
+    robot: Robot,
     terrain: HeightMap,
     n_steps: int = 2,
     step_length: float = 0.08,

@@ -7,7 +7,7 @@ verifier and the trajectory file; it is also the simplest valid ``trajectory.npz
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -16,9 +16,12 @@ from hexopt.io.trajectory_file import Trajectory, TrajectoryGrid
 from hexopt.paths import relative_to_repo
 from hexopt.terrain.heightmap import HeightMap
 
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
+
 
 def standing_trajectory(
-    robot: Any,
+    robot: Robot,
     terrain: HeightMap,
     n_knots: int = 5,
     duration: float = 1.0,

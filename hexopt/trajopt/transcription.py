@@ -28,7 +28,7 @@ Constraints (named blocks, see :mod:`hexopt.trajopt.constraints`; rows per knot 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -43,6 +43,9 @@ from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
 from hexopt.trajopt.stage import COST_NAMES, KnotRows
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 GRAVITY = 9.81
 
@@ -95,7 +98,7 @@ class WalkingNLP:
 
 
 def build_nlp(
-    robot: Any,
+    robot: Robot,
     twin: Any,
     terrain: HeightMap,
     schedule: KnotSchedule,
@@ -193,7 +196,7 @@ def build_nlp(
 
 
 def _outputs_function(
-    robot: Any,
+    robot: Robot,
     twin: Any,
     w: Any,
     W: Any,

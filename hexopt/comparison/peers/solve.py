@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from hexopt.trajopt.guess import initial_guess
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.output import trajectory_settings
 from hexopt.trajopt.schedule import knot_schedule
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 #: Peer solver name → walk-model flavour.
 PEER_SOLVERS = {"crocoddyl-boxfddp": "soft", "mim-csqp": "hard"}
@@ -49,7 +52,7 @@ class PeerResult:
 
 
 def solve_with_peer(
-    solver_name: str, plan: Any, terrain: Any, robot: Any, options: TrajoptOptions, max_iter: int
+    solver_name: str, plan: Any, terrain: Any, robot: Robot, options: TrajoptOptions, max_iter: int
 ) -> PeerResult:
     """Solve ``plan`` with the peer ``solver_name`` (a key of :data:`PEER_SOLVERS`).
 

@@ -13,7 +13,7 @@ does.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -21,6 +21,9 @@ import pinocchio as pin
 from hexopt.io.trajectory_file import Trajectory, TrajectoryGrid
 from hexopt.trajopt.dense_forces import distribute_forces
 from hexopt.trajopt.output import assemble_trajectory
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def _knot_forces(
@@ -43,7 +46,7 @@ def _knot_forces(
 
 
 def peer_trajectory(
-    robot: Any,
+    robot: Robot,
     terrain: Any,
     schedule: Any,
     xs: np.ndarray,

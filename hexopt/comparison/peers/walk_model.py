@@ -23,13 +23,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import crocoddyl
 import numpy as np
 import pinocchio as pin
 
 from hexopt.comparison.peers.rule_integrator import ConstantAccelerationIntegrator
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 FLAVOURS = ("soft", "hard")
 BIG = np.inf  # a bound that does not bind
@@ -107,7 +110,13 @@ class WalkModelBuilder:
     """
 
     def __init__(
-        self, robot: Any, terrain: Any, schedule: Any, guess: Any, limits: WalkLimits, flavour: str
+        self,
+        robot: Robot,
+        terrain: Any,
+        schedule: Any,
+        guess: Any,
+        limits: WalkLimits,
+        flavour: str,
     ) -> None:
         """Prepare the state, actuation and references."""
         if flavour not in FLAVOURS:

@@ -10,12 +10,15 @@ it. The same judge serves every cost map compared in ``hexopt experiments rl``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hexopt.footsteps.plan import BodyPose, FootstepPlan
 from hexopt.sim.stepping import StepCommand, SteppingEnv
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 #: Largest slip [m] of a step in a successful walk.
 MAX_SLIP = 0.02
@@ -73,7 +76,7 @@ def simulate_walk(env: SteppingEnv, plan: FootstepPlan, max_slip: float = MAX_SL
 
 
 def plan_and_walk(
-    robot: Any, terrain: Any, cost: Any, valid: Any, goal_x: float, options: Any = None
+    robot: Robot, terrain: Any, cost: Any, valid: Any, goal_x: float, options: Any = None
 ) -> tuple[Any, WalkOutcome | None, str]:
     """Plan footsteps from (0, 0) to ``(goal_x, 0)`` over ``cost``, then walk the plan.
 
