@@ -155,3 +155,27 @@ def test_cli_reference_lists_every_plan_option():
     flags = {s for a in plan._actions for s in a.option_strings if s.startswith("--")}
     text = (DOCS / "reference" / "cli.md").read_text()
     assert sorted(f for f in flags - {"--help"} if f"`{f}" not in text) == []
+
+
+def test_api_reference_documents_every_exported_name(site):
+    """Every name `hexopt` exports from hexopt.api has its generated reference entry (a
+    mkdocstrings `:::` directive by its defining module) and the built page holds its docstring."""
+    import inspect
+
+    import hexopt
+    import hexopt.api
+
+    pages = sorted((DOCS / "reference" / "api").glob("*.md"))
+    text = "\n".join(p.read_text() for p in pages)
+    html = "\n".join(
+        (
+            site / "reference" / "api" / ("" if p.stem == "index" else p.stem) / "index.html"
+        ).read_text()
+        for p in pages
+    )
+    words = " ".join(re.sub(r"<[^>]+>", "", html).split())
+    for name in hexopt.api.__all__:
+        obj = getattr(hexopt, name)
+        assert f"::: {obj.__module__}.{obj.__qualname__}\n" in text, name
+        summary = re.sub(r":[a-z]+:|`|~", "", inspect.getdoc(obj).splitlines()[0])
+        assert " ".join(summary.split()[:4]) in words, name
