@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from hexopt.errors import ConfigError, OutputError, TerrainError
-from hexopt.io.problem import load_problem
+from hexopt.io.terrain_file import save_terrain
 from hexopt.paths import problems_dir
 from hexopt.pipeline import (
     OUTPUT_FILES,
@@ -20,7 +20,8 @@ from hexopt.pipeline import (
     publish,
     staging_dir,
 )
-from hexopt.terrain import HeightMap, save_terrain
+from hexopt.pipeline.problem import load_problem
+from hexopt.terrain import HeightMap
 
 
 @pytest.fixture()

@@ -11,9 +11,12 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from hexopt.terrain.arguments import add_terrain_file_options
+from hexopt.commands._terrain_options import add_terrain_file_options
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -44,16 +47,16 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hexopt footsteps``; returns the exit status (PlanningError exits 3 via the CLI)."""
     from dataclasses import replace
 
+    from hexopt.commands._terrain_options import terrain_file_options
     from hexopt.errors import PlanningError
     from hexopt.footsteps.plot import plot_failure, plot_plan
     from hexopt.io.atomic import ensure_output_dir
-    from hexopt.io.problem import load_problem
+    from hexopt.io.terrain_file import save_terrain
     from hexopt.learning import compute_costmap
     from hexopt.pipeline import customise_problem
+    from hexopt.pipeline.problem import load_problem
     from hexopt.progress import progress_bar
     from hexopt.robot import load_robot
-    from hexopt.terrain import save_terrain
-    from hexopt.terrain.arguments import terrain_file_options
 
     problem = customise_problem(
         load_problem(args.problem),
@@ -102,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _setup(problem: Any, robot: Any) -> tuple[Any, Any, Any, tuple[float, float, float]]:
+def _setup(problem: Any, robot: Robot) -> tuple[Any, Any, Any, tuple[float, float, float]]:
     """Search geometry, gait, goal and start of a problem."""
     from hexopt.footsteps.search import Goal
     from hexopt.footsteps.walker import LegGeometry

@@ -3,31 +3,42 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from hexopt.io.problem import Problem
+from hexopt.errors import PlanningError
+from hexopt.footsteps.planner import plan_footsteps
+from hexopt.footsteps.search import Goal
+from hexopt.footsteps.walker import LegGeometry
+from hexopt.gait import make_gait
+from hexopt.io.atomic import ensure_output_dir
+from hexopt.pipeline.problem import Problem
+from hexopt.progress import progress_bar
+
+if TYPE_CHECKING:
+    from hexopt.footsteps.options import PlannerOptions
+    from hexopt.footsteps.plan import FootstepPlan
+    from hexopt.gait.schedule import Gait
+    from hexopt.learning.costmap import CostMap
+    from hexopt.robot.robot import Robot
+    from hexopt.terrain.heightmap import HeightMap
 
 
 def _tqdm_bar(progress: bool) -> Any:
     """The footstep search's progress bar (one tick per phase searched)."""
-    from hexopt.progress import progress_bar
-
     return progress_bar(desc="footsteps", unit="phase", disable=not progress, leave=False)
 
 
 def plan_problem_footsteps(
-    problem: Problem, terrain: Any, costmap: Any, robot: Any, progress: bool, out_dir: Path
-) -> Any:
+    problem: Problem, terrain: HeightMap, costmap: CostMap, robot: Robot, progress: bool
+) -> FootstepPlan:
     """Run the footstep search with the problem's start, goal, gait and planner options.
 
-    When the search fails, its furthest state is drawn to ``out_dir/search_failed.png`` (one
-    atomic file) and the error's hint names the picture.
-    """
-    from hexopt.errors import PlanningError
-    from hexopt.footsteps.search import Goal
-    from hexopt.footsteps.walker import LegGeometry
-    from hexopt.gait import make_gait
+    Raises:
+        PlanningError: the search found no way; its ``draw_failure(folder)`` draws the
+            furthest state into ``folder/search_failed.png`` (one atomic file) and returns
+            the picture's path (nothing is drawn unless it is called).
 
+    """
     options = problem.planner
     body_height = problem.robot.body_height
     if body_height is None:
@@ -40,42 +51,45 @@ def plan_problem_footsteps(
         return _search(terrain, costmap, geom, gait, start, goal, options, problem, progress)
     except PlanningError as error:
         if error.furthest is not None:
-            from hexopt.footsteps.plot import plot_failure
-            from hexopt.io.atomic import ensure_output_dir
+            furthest, message = error.furthest, error.message
 
-            picture = plot_failure(
-                error.furthest,
-                terrain,
-                costmap.cost,
-                ensure_output_dir(out_dir) / "search_failed.png",
-                goal=goal,
-                leg_names=geom.leg_names,
-                message=error.message,
-                valid=getattr(costmap, "valid", None),
-            )
-            error.hint = f"{error.hint}; furthest state drawn in {picture}"
+            def draw_failure(folder: Path) -> Path:
+                from hexopt.footsteps.plot import plot_failure  # matplotlib: only on failure
+
+                return Path(
+                    plot_failure(
+                        furthest,
+                        terrain,
+                        costmap.cost,
+                        ensure_output_dir(folder) / "search_failed.png",
+                        goal=goal,
+                        leg_names=geom.leg_names,
+                        message=message,
+                        valid=costmap.valid,
+                    )
+                )
+
+            error.draw_failure = draw_failure
         raise
 
 
 def _search(
-    terrain: Any,
-    costmap: Any,
-    geom: Any,
-    gait: Any,
+    terrain: HeightMap,
+    costmap: CostMap,
+    geom: LegGeometry,
+    gait: Gait,
     start: tuple[float, float, float],
-    goal: Any,
-    options: Any,
+    goal: Goal,
+    options: PlannerOptions,
     problem: Problem,
     progress: bool,
-) -> Any:
+) -> FootstepPlan:
     """Call :func:`hexopt.footsteps.planner.plan_footsteps` with a progress bar."""
-    from hexopt.footsteps.planner import plan_footsteps
-
     with _tqdm_bar(progress) as bar:
         return plan_footsteps(
             terrain,
             costmap.cost,
-            getattr(costmap, "valid", None),
+            costmap.valid,
             geom,
             gait,
             start,

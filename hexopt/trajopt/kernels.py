@@ -22,7 +22,7 @@ approximation).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 
@@ -31,6 +31,9 @@ from hexopt.trajopt.formulation import WalkingFormulation
 from hexopt.trajopt.ground import InterpolantGround, LocalQuadraticGround
 from hexopt.trajopt.kernel_cache import compiled_functions
 from hexopt.trajopt.options import TrajoptOptions
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -84,7 +87,7 @@ def _hessian(
 
 
 def symbolic_kernels(
-    robot: Any,
+    robot: Robot,
     twin: Any,
     terrain: HeightMap,
     options: TrajoptOptions,

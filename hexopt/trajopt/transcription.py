@@ -17,7 +17,7 @@ knot's rows close the list. That is the order structure-exploiting solvers (fatr
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -31,6 +31,9 @@ from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
+
+if TYPE_CHECKING:
+    from hexopt.robot.robot import Robot
 
 
 @dataclass
@@ -82,7 +85,7 @@ class WalkingNLP:
 
 
 def build_nlp(
-    robot: Any,
+    robot: Robot,
     twin: Any,
     terrain: HeightMap,
     schedule: KnotSchedule,
@@ -180,7 +183,7 @@ def build_nlp(
 
 
 def _outputs_function(
-    robot: Any,
+    robot: Robot,
     twin: Any,
     w: Any,
     W: Any,

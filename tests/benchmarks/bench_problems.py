@@ -46,10 +46,10 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     import time
     from pathlib import Path
 
-    from hexopt.io.problem import load_problem
     from hexopt.learning import compute_costmap
     from hexopt.paths import problems_dir
     from hexopt.pipeline.footsteps import plan_problem_footsteps
+    from hexopt.pipeline.problem import load_problem
     from hexopt.robot import load_robot
     from hexopt.trajopt.optimize import finish, prepare_problem
     from hexopt.trajopt.solvers import make_solver, run_solver
@@ -111,9 +111,9 @@ def _geometric_mean(values: list[float]) -> float | None:
 
 def run(args: argparse.Namespace) -> dict:
     """Run the benchmark; returns the figures per problem and the mean ratios."""
+    from hexopt.commands._terrain_options import parse_params
     from hexopt.errors import ConfigError
     from hexopt.paths import problems_dir
-    from hexopt.terrain.arguments import parse_params
 
     names = [p.strip() for p in args.problems.split(",") if p.strip()] or [
         p.stem for p in sorted(problems_dir().glob("*.toml"))

@@ -23,20 +23,20 @@ directory (where the command runs).
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hexopt.errors import ConfigError, HexoptError, ProblemFileError
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.search import Goal
 from hexopt.gait.options import GaitOptions
+from hexopt.io.problem_file import read_problem_toml
+from hexopt.pipeline.terrain_spec import TerrainSpec
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+if TYPE_CHECKING:
+    from hexopt.terrain.heightmap import HeightMap
+    from hexopt.trajopt.options import TrajoptOptions
 
 SECTIONS = ("robot", "terrain", "costmap", "start", "goal", "gait", "planner", "trajopt", "output")
 TOP_KEYS = ("name", "description", *SECTIONS)
@@ -55,19 +55,6 @@ class RobotSpec:
     def spec(self) -> str:
         """What :func:`hexopt.robot.load_robot` takes: the name or the URDF path."""
         return self.name if self.name is not None else str(self.urdf)
-
-
-@dataclass(frozen=True)
-class TerrainSpec:
-    """``[terrain]``: the table as written, and the folder its relative paths start from.
-
-    ``from_command_line``: the table was made from ``--terrain``/``--resolution``/... options
-    (errors then name the option, not the problem file).
-    """
-
-    table: dict[str, Any]
-    base_dir: Path
-    from_command_line: bool = False
 
 
 @dataclass(frozen=True)
@@ -110,30 +97,22 @@ class Problem:
     costmap_model: str = "default"
     gait: GaitOptions = field(default_factory=GaitOptions)
     planner: PlannerOptions = field(default_factory=PlannerOptions)
-    trajopt: Any = None
+    trajopt: TrajoptOptions = field(default_factory=lambda: _trajopt({}, Path("<defaults>")))
     output_dir: Path = Path("out")
 
-    def build_terrain(self) -> Any:
+    def build_terrain(self) -> HeightMap:
         """Build the :class:`~hexopt.terrain.HeightMap` of ``[terrain]``.
 
         Raises:
-            ProblemFileError: a terrain parameter is invalid.
+            ProblemFileError: a terrain parameter is invalid (ConfigError naming the option
+                when the terrain came from the command line).
             InputFileError: a terrain file cannot be read.
 
         """
-        from hexopt.terrain import terrain_from_spec
-
         try:
-            return terrain_from_spec(self.terrain.table, self.terrain.base_dir)
+            return self.terrain.build()
         except ConfigError as error:
-            if self.terrain.from_command_line:
-                option = "--" + error.field.replace("_", "-")
-                raise ConfigError(
-                    option, error.value, error.message.split(": ", 1)[-1], hint=error.hint
-                ) from error
-            raise ProblemFileError(
-                self.path, f"[terrain] {error.message}", key=error.field, hint=error.hint
-            ) from error
+            raise _terrain_error(error, self.path, self.terrain.from_command_line) from error
 
     def with_terrain_file(self, path: str | Path) -> Problem:
         """Return the same problem on the terrain file ``path`` (relative to the working dir)."""
@@ -152,22 +131,6 @@ def load_problem(path: str | Path) -> Problem:
     """
     path = Path(path)
     return problem_from_dict(read_problem_toml(path), path)
-
-
-def read_problem_toml(path: str | Path) -> dict[str, Any]:
-    """The parsed TOML of a problem file, not yet validated.
-
-    Raises:
-        ProblemFileError: the file does not exist or is not valid TOML.
-
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ProblemFileError(path, "no such problem file", hint="see problems/ for examples")
-    try:
-        return tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ProblemFileError(path, f"not a valid TOML file: {exc}") from exc
 
 
 def problem_from_dict(data: dict[str, Any], path: str | Path) -> Problem:
@@ -205,6 +168,48 @@ def problem_from_dict(data: dict[str, Any], path: str | Path) -> Problem:
     )
 
 
+def customise_problem(
+    problem: Problem,
+    *,
+    terrain_file: str | Path | None = None,
+    terrain_options: dict[str, Any] | None = None,
+    goal: tuple[float, float] | None = None,
+    out_dir: str | Path | None = None,
+) -> Problem:
+    """Apply the command line's overrides to a problem.
+
+    Args:
+        problem: The problem file's content.
+        terrain_file: A terrain file (``.npz``, ``.npy``, grayscale image) replacing
+            ``[terrain]``; relative to the working directory.
+        terrain_options: ``resolution`` [m/cell], ``height_range`` [m] and ``origin`` [m] for
+            files that do not carry them (``.npy``, images).
+        goal: New goal centre (x, y) [m]; the tolerance of the file is kept.
+        out_dir: New output folder.
+
+    Raises:
+        ConfigError: ``goal`` is not two finite numbers.
+
+    """
+    if terrain_file is not None:
+        problem = problem.with_terrain_file(terrain_file)
+        if terrain_options:
+            table = dict(problem.terrain.table) | {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in terrain_options.items()
+                if v is not None
+            }
+            problem = replace(problem, terrain=replace(problem.terrain, table=table))
+    if goal is not None:
+        gx, gy = (float(v) for v in goal)
+        if not (math.isfinite(gx) and math.isfinite(gy)):
+            raise ConfigError("goal", goal, "must be two finite numbers X Y [m]")
+        problem = replace(problem, goal=GoalRegion(gx, gy, problem.goal.tolerance, None))
+    if out_dir is not None:
+        problem = replace(problem, output_dir=Path(out_dir))
+    return problem
+
+
 # --- sections ----------------------------------------------------------------------------------
 
 
@@ -229,31 +234,18 @@ def _robot(table: dict[str, Any], path: Path, base_dir: Path) -> RobotSpec:
 
 
 def _terrain(table: dict[str, Any], path: Path, base_dir: Path) -> TerrainSpec:
-    from hexopt.terrain import terrain_names, terrain_parameters
-    from hexopt.terrain.registry import FILE_KEYS
+    try:
+        return TerrainSpec(table, base_dir)  # validated here, once
+    except ConfigError as error:
+        raise _terrain_error(error, path, from_command_line=False) from error
 
-    if ("generator" in table) == ("file" in table):
-        raise ProblemFileError(
-            path,
-            "[terrain] needs exactly one of generator or file",
-            key="terrain",
-            hint=f"generators: {', '.join(terrain_names())}; files: .npz, .npy, .png",
-        )
-    if "generator" in table:
-        generator = _string(table, "generator", path, "terrain")
-        if generator not in terrain_names():
-            raise ProblemFileError(
-                path,
-                f"unknown terrain generator {generator!r}",
-                key="terrain.generator",
-                hint=f"generators: {', '.join(terrain_names())}",
-            )
-        accepted = ("generator", *terrain_parameters(generator))
-    else:
-        _string(table, "file", path, "terrain")
-        accepted = ("file", *FILE_KEYS)
-    _check_keys(table, accepted, path, "terrain")
-    return TerrainSpec(dict(table), base_dir)
+
+def _terrain_error(error: ConfigError, path: Path, from_command_line: bool) -> HexoptError:
+    """A terrain spec's ConfigError as the problem file's error, or the option's."""
+    if from_command_line:
+        option = "--" + error.field.rsplit(".", 1)[-1].replace("_", "-")
+        return ConfigError(option, error.value, error.message.split(": ", 1)[-1], hint=error.hint)
+    return ProblemFileError(path, f"[terrain] {error.message}", key=error.field, hint=error.hint)
 
 
 def _start(table: dict[str, Any], path: Path) -> Pose2D:
@@ -292,7 +284,8 @@ def _output(table: dict[str, Any], path: Path, name: str) -> str:
     return _string(table, "dir", path, "output", default=f"out/{name}")
 
 
-def _trajopt(table: dict[str, Any], path: Path) -> Any:
+def _trajopt(table: dict[str, Any], path: Path) -> TrajoptOptions:
+    # Imported here: hexopt.trajopt loads CasADi, which building the command line must not.
     from hexopt.trajopt.options import TrajoptOptions
 
     try:
