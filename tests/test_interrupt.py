@@ -1,11 +1,14 @@
 """Ctrl-C: the first SIGINT stops the NLP solver after its iteration; nothing is written."""
 
+import fcntl
 import os
 import pty
 import re
 import signal
+import struct
 import subprocess
 import sys
+import termios
 import threading
 import time
 
@@ -59,7 +62,10 @@ def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
     out = tmp_path / "new" / "out"
     # stderr on a pseudo-terminal, as for a user pressing Ctrl-C: the NLP progress line (which
     # counts IPOPT's iterations) is redrawn every second, not every 30 s as into a pipe.
+    # The terminal has a size (a fresh pty is 0 x 0, and tqdm hides every bar on a 0-row
+    # terminal, so the iteration count would never show).
     leader, follower = pty.openpty()
+    fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
     process = subprocess.Popen(
         [sys.executable, "-m", "hexopt", "plan", str(problems_dir() / "flat.toml")]
         + ["--out", str(out), "--pictures", "none"],
