@@ -90,6 +90,10 @@ class TrajoptOptions:
             difference between its smooth B-spline terrain and the bilinear map [m].
         swing_samples: Extra samples per knot interval where the NLP enforces swing clearance
             (the verifier samples more densely still).
+        edge_aware_clearance: Keep swing feet above the height map raised to its maximum within
+            the distance a swing foot travels between two clearance checks, so that an edge
+            between two checks is seen by both (:func:`hexopt.trajopt.formulation.swing.
+            clearance_terrain`); off: above the map under each check only.
         dynamics_samples: Instants ``Δt·j/m``, ``j = 1…m``, inside every knot interval (the last
             one its end, before the acceleration changes) where the NLP enforces the base rows
             of the dynamics, the torque limits and the friction cone with contact forces of
@@ -137,6 +141,7 @@ class TrajoptOptions:
     clearance_margin: float = 0.005
     swing_samples: int = 2
     dynamics_samples: int = 2
+    edge_aware_clearance: bool = False
     step_height_fraction: float = 0.8
     rest_at_ends: bool = True
     tau_scale: float = 1.0
@@ -264,6 +269,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "clearance_margin": (int, float),
     "swing_samples": (int,),
     "dynamics_samples": (int,),
+    "edge_aware_clearance": (bool,),
     "step_height_fraction": (int, float),
     "rest_at_ends": (bool,),
     "tau_scale": (int, float),

@@ -27,6 +27,7 @@ from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.constraints import RowInfo
 from hexopt.trajopt.derivatives import Assembly
 from hexopt.trajopt.formulation import ProblemData, Row, WalkingFormulation
+from hexopt.trajopt.formulation.swing import clearance_terrain
 from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
@@ -111,7 +112,11 @@ def build_nlp(
     """
     nv = robot.nv
     n = schedule.n
-    height = terrain.casadi_interpolant("bspline")
+    # the clearance rows see the terrain between their checks too (see clearance_terrain)
+    surface = (
+        clearance_terrain(terrain, schedule, options) if options.edge_aware_clearance else terrain
+    )
+    height = surface.casadi_interpolant("bspline")
     formulation = formulation or WalkingFormulation(robot, options)
     data = ProblemData(robot, terrain, schedule, guess, options, mu)
     nw = formulation.dims.nw
@@ -148,7 +153,7 @@ def build_nlp(
     def assembly(kernels: Any) -> Assembly:
         return Assembly(kernels, height, P, PI, index, 1.0 / n, rate_weight)
 
-    symbolic = symbolic_kernels(robot, twin, terrain, options, formulation)
+    symbolic = symbolic_kernels(robot, twin, surface, options, formulation)
     reference = assembly(symbolic)
     g, objective, cost_vector = reference.values(W)
     lbw, ubw, w0, var_rows = formulation.variables(data)

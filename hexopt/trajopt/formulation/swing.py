@@ -9,10 +9,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
+import numpy as np
+from scipy import ndimage
 
+from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.formulation.quantities import IntervalQuantities, KnotQuantities
 from hexopt.trajopt.formulation.term import INF, Constraint, Dims, ProblemData, RowBound
-from hexopt.trajopt.schedule import clearance_fraction, interval_swing_fraction
+from hexopt.trajopt.options import TrajoptOptions
+from hexopt.trajopt.schedule import KnotSchedule, clearance_fraction, interval_swing_fraction
 
 
 def required_clearance(data: ProblemData, tau: float) -> float:
@@ -119,3 +123,37 @@ class IntervalSwingClearance(Constraint):
                 out.append(RowBound(j * nf + i, required_clearance(data, tau), INF,
                                     f"{leg} tau={tau:.3f}", t + frac * dt))  # fmt: skip
         return out
+
+
+def clearance_terrain(
+    terrain: HeightMap, schedule: KnotSchedule, options: TrajoptOptions
+) -> HeightMap:
+    """The surface the NLP's clearance rows keep swing feet above.
+
+    The NLP checks clearance at the knots and at ``swing_samples`` instants between them; the
+    verifier checks the dense trajectory. A terrain edge that lies between two checks is seen
+    by neither (measured on ``stairs``: a riser crossed between two samples, the foot 5.5 mm
+    under the required clearance there). So the rows use the height map raised to its maximum
+    within ``r`` (plus a cell) of each point, ``r`` the largest horizontal distance a swing foot
+    travels between two checks (the plan's step over the checks of its swing): every point
+    between two checks is within ``r`` of both, so the raised surface at both bounds the map
+    under the foot between them. Within a cell and a half of a foothold (where a foot lifts off
+    and lands) the surface is the map's own. Used with ``edge_aware_clearance``.
+    """
+    res = terrain.resolution
+    swing = ~schedule.contact
+    steps = np.linalg.norm((schedule.footholds - schedule.swing_start)[..., :2], axis=-1)
+    checks = options.knots_per_phase * (options.swing_samples + 1)
+    travel = float(steps[swing].max()) / checks if swing.any() else 0.0
+    # + 1 cell: the bilinear surface under a point is bounded by its cell's corners
+    cells = int(np.ceil(travel / res)) + 1
+    iy, ix = np.mgrid[-cells : cells + 1, -cells : cells + 1]
+    raised = ndimage.maximum_filter(terrain.heights, footprint=ix**2 + iy**2 <= cells**2,
+                                    mode="nearest")  # fmt: skip
+    # the map's own surface within a cell and a half of every foothold (lift-off, landing)
+    own = np.zeros(terrain.shape, dtype=bool)
+    gx, gy = np.meshgrid(terrain.x_coords, terrain.y_coords)
+    for x, y in np.unique(np.round(schedule.footholds[..., :2].reshape(-1, 2), 6), axis=0):
+        own |= (gx - x) ** 2 + (gy - y) ** 2 <= (1.5 * res) ** 2
+    heights = np.where(own, terrain.heights, raised)
+    return HeightMap(heights, res, terrain.origin, name=f"{terrain.name} (clearance surface)")
