@@ -31,7 +31,7 @@ from hexopt.trajopt.transcription import WalkingNLP
 
 def decode(nlp: WalkingNLP, w: NDArray[np.float64], n_feet: int) -> dict[str, NDArray[np.float64]]:
     """Knot arrays (rows = knots) and the cost terms from a decision vector."""
-    q, v, a, f, tau, feet, com, costs, samples = (np.asarray(x) for x in nlp.outputs(w))
+    q, v, a, f, tau, feet, com, samples, costs = (np.asarray(x) for x in nlp.outputs(w))
     n = q.shape[1]
     m = samples.shape[0] // (3 * n_feet)
     return {

@@ -45,8 +45,8 @@ class WalkingNLP:
         lbg, ubg: Constraint bounds.
         rows: One :class:`RowInfo` per constraint row; var_rows: one per variable.
         outputs: Function ``w -> (q [nq,N], v, a, forces [3nf,N] N, tau [nj,N], feet [3nf,N],
-            com [3,N], cost terms, sample forces [3nf m, N] N)`` (the forces at the ``m``
-            dynamics samples of the interval each knot starts, sample major).
+            com [3,N], sample forces [3nf m, N] N, cost terms)`` (sample forces: at the
+            ``m`` dynamics samples of the interval each knot starts, sample major).
         q_ref: ``[N, nq]`` chart references.
         cost_names: Names of the cost terms, in ``outputs`` order.
         stage_size: Variables per knot.
@@ -215,5 +215,5 @@ def _outputs_function(
         "outputs",
         [w],
         [Q, W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces * weight, TAU, FEET, COM,
-         cost_vector, sample_forces * weight],
+         sample_forces * weight, cost_vector],
     )  # fmt: skip
