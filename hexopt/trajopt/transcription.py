@@ -27,6 +27,7 @@ from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.constraints import RowInfo
 from hexopt.trajopt.derivatives import Assembly
 from hexopt.trajopt.formulation import ProblemData, Row, WalkingFormulation
+from hexopt.trajopt.formulation.swing import clearance_terrain
 from hexopt.trajopt.guess import InitialGuess
 from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
@@ -47,8 +48,8 @@ class WalkingNLP:
         lbg, ubg: Constraint bounds.
         rows: One :class:`RowInfo` per constraint row; var_rows: one per variable.
         outputs: Function ``w -> (q [nq,N], v, a, forces [3nf,N] N, tau [nj,N], feet [3nf,N],
-            com [3,N], cost terms, sample forces [3nf m, N] N)`` (the forces at the ``m``
-            dynamics samples of the interval each knot starts, sample major).
+            com [3,N], sample forces [3nf m, N] N, cost terms)`` (sample forces: at the
+            ``m`` dynamics samples of the interval each knot starts, sample major).
         q_ref: ``[N, nq]`` chart references.
         cost_names: Names of the cost terms, in ``outputs`` order.
         stage_size: Variables per knot.
@@ -114,7 +115,11 @@ def build_nlp(
     """
     nv = robot.nv
     n = schedule.n
-    height = terrain.casadi_interpolant("bspline")
+    # the clearance rows see the terrain between their checks too (see clearance_terrain)
+    surface = (
+        clearance_terrain(terrain, schedule, options) if options.edge_aware_clearance else terrain
+    )
+    height = surface.casadi_interpolant("bspline")
     formulation = formulation or WalkingFormulation(robot, options)
     data = ProblemData(robot, terrain, schedule, guess, options, mu)
     nw = formulation.dims.nw
@@ -151,7 +156,7 @@ def build_nlp(
     def assembly(kernels: Any) -> Assembly:
         return Assembly(kernels, height, P, PI, index, 1.0 / n, rate_weight)
 
-    symbolic = symbolic_kernels(robot, twin, terrain, options, formulation)
+    symbolic = symbolic_kernels(robot, twin, surface, options, formulation)
     reference = assembly(symbolic)
     g, objective, cost_vector = reference.values(W)
     lbw, ubw, w0, var_rows = formulation.variables(data)
@@ -213,5 +218,5 @@ def _outputs_function(
         "outputs",
         [w],
         [Q, W[nv : 2 * nv, :], W[2 * nv : 3 * nv, :], forces * weight, TAU, FEET, COM,
-         cost_vector, sample_forces * weight],
+         sample_forces * weight, cost_vector],
     )  # fmt: skip
