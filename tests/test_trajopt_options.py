@@ -33,6 +33,8 @@ def test_from_dict_reads_nested_weights():
         ({"weights": {"torque": -1.0}}, "trajopt.weights.torque"),
         ({"mu": True}, "trajopt.mu"),
         ({"linear_solver_ordering": "nested"}, "trajopt.linear_solver_ordering"),
+        ({"linear_solver_threads": -1}, "trajopt.linear_solver_threads"),
+        ({"linear_solver_threads": 1.0}, "trajopt.linear_solver_threads"),
     ],
 )
 def test_bad_tables_name_the_key(table, key):

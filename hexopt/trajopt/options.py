@@ -24,6 +24,18 @@ HESSIANS = ("exact", "gauss_newton", "limited_memory")
 MUMPS_ORDERINGS = {"amd": 0, "amf": 2, "scotch": 3, "pord": 4, "metis": 5, "qamd": 6, "auto": 7}
 
 
+def _check_numbers(table: Any, prefix: str, zero_allowed: bool) -> None:
+    """Check that every field of the dataclass ``table`` is a finite number >= 0 (or > 0)."""
+    for f in fields(table):
+        value = getattr(table, f.name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{prefix}.{f.name}", value, "must be a number")
+        if not math.isfinite(value) or value < 0.0 or (value == 0.0 and not zero_allowed):
+            bound = ">= 0" if zero_allowed else "> 0"
+            raise ConfigError(f"{prefix}.{f.name}", value, f"must be finite and {bound}")
+        object.__setattr__(table, f.name, float(value))
+
+
 @dataclass(frozen=True)
 class CostWeights:
     """Weights of the NLP's cost terms (each term is a mean over knots, dimensionless).
@@ -52,13 +64,30 @@ class CostWeights:
     stance_velocity: float = 1e5
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ConfigError(f"weights.{f.name}", value, "must be a number")
-            if not math.isfinite(value) or value < 0.0:
-                raise ConfigError(f"weights.{f.name}", value, "must be finite and >= 0")
-            object.__setattr__(self, f.name, float(value))
+        _check_numbers(self, "weights", zero_allowed=True)
+
+
+@dataclass(frozen=True)
+class VariableScales:
+    """Typical sizes of the NLP's variables per knot: the solver sees them divided by these.
+
+    See :mod:`hexopt.trajopt.scaling`.
+
+    Attributes:
+        configuration: Chart offsets ``δ`` of the base and the joints [m, rad].
+        velocity: Velocities ``v`` [m/s, rad/s].
+        acceleration: Accelerations ``a`` [m/s², rad/s²].
+        force: Contact forces, in units of the robot's weight ``m·g`` [1].
+
+    """
+
+    configuration: float = 0.1
+    velocity: float = 1.0
+    acceleration: float = 10.0
+    force: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_numbers(self, "variable_scales", zero_allowed=False)
 
 
 @dataclass(frozen=True)
@@ -74,6 +103,11 @@ class TrajoptOptions:
             (default), ``"qamd"``, ``"amf"``, ``"pord"``, ``"scotch"``, ``"metis"`` (the last two
             only if this MUMPS has them) or ``"auto"`` (MUMPS chooses). On the shipped problems
             ``amd`` took fewer IPOPT iterations than ``auto`` (``hexopt bench problems``).
+        linear_solver_threads: Threads of the BLAS under the solver's linear algebra (the
+            OpenBLAS that ships with CasADi, used by MUMPS): 1 (default) or more; 0 leaves
+            OpenBLAS's own choice (one per core). MUMPS's fronts here are small (about 100 rows,
+            one knot's variables and rows), so extra threads mostly wait; measured by
+            ``hexopt bench trajopt`` (its levers ``...:linear_solver_threads=0``).
         knots_per_phase: Knot intervals per plan phase (>= 2).
         dynamics: ``"full"``: base rows of the rigid-body inverse dynamics equal the contact
             wrench at every knot.
@@ -111,6 +145,12 @@ class TrajoptOptions:
         hessian: Second derivatives given to IPOPT: ``"exact"`` (Hessian of the Lagrangian),
             ``"gauss_newton"`` (``2 JᵀJ`` of the cost residuals; constraint curvature dropped) or
             ``"limited_memory"`` (IPOPT's L-BFGS approximation).
+        variable_scaling: Let the solver work on the variables divided by their typical sizes
+            ``variable_scales`` (back-ends that declare it: IPOPT). An exact change of
+            variables that takes IPOPT far fewer iterations (:mod:`hexopt.trajopt.scaling`).
+        variable_scales: Typical sizes of the variables (a ``[trajopt.variable_scales]``
+            table: ``configuration`` [m, rad], ``velocity`` [m/s], ``acceleration`` [m/s²],
+            ``force`` [m·g]).
         diagnose: After a failed solve, re-solve with the limits made elastic to name the limits
             that cannot be met (:mod:`hexopt.trajopt.diagnosis`).
         print_level: Solver verbosity (0 silent).
@@ -121,6 +161,7 @@ class TrajoptOptions:
     qp_solver: str = "qpoases"
     linear_solver: str = "mumps"
     linear_solver_ordering: str = "amd"
+    linear_solver_threads: int = 1
     knots_per_phase: int = 6
     dynamics: str = "full"
     friction: str = "pyramid"
@@ -143,6 +184,8 @@ class TrajoptOptions:
     structured_derivatives: bool = True
     kernels: str = "compiled"
     hessian: str = "exact"
+    variable_scaling: bool = False
+    variable_scales: VariableScales = field(default_factory=VariableScales)
     diagnose: bool = True
     print_level: int = 0
 
@@ -160,6 +203,7 @@ class TrajoptOptions:
         _at_least("swing_samples", self.swing_samples, 0)
         _at_least("max_iter", self.max_iter, 1)
         _at_least("print_level", self.print_level, 0)
+        _at_least("linear_solver_threads", self.linear_solver_threads, 0)
         if self.mu is not None:
             _positive("mu", self.mu)
         _nonnegative("min_normal_force", self.min_normal_force)
@@ -187,15 +231,15 @@ class TrajoptOptions:
         out: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "weights":
-                out["weights"] = {w.name: getattr(value, w.name) for w in fields(value)}
+            if f.name in _NESTED:
+                out[f.name] = {w.name: getattr(value, w.name) for w in fields(value)}
             elif value is not None:
                 out[f.name] = value
         return out
 
     @staticmethod
     def from_dict(table: dict[str, Any], source: str | Path = "<dict>") -> TrajoptOptions:
-        """Options from a ``[trajopt]`` table (a nested ``weights`` table is allowed).
+        """Options from a ``[trajopt]`` table (nested ``weights`` and ``variable_scales`` tables).
 
         Args:
             table: Key/value pairs named as the fields of :class:`TrajoptOptions`.
@@ -206,14 +250,17 @@ class TrajoptOptions:
 
         """
         values = dict(_checked_table(table, TrajoptOptions, "trajopt", source))
-        if "weights" in values:
-            weights = values["weights"]
-            if not isinstance(weights, CostWeights):
-                values["weights"] = _build(
-                    CostWeights, _checked_table(weights, CostWeights, "trajopt.weights", source),
+        for name, cls in _NESTED.items():
+            if name in values and not isinstance(values[name], cls):
+                values[name] = _build(
+                    cls, _checked_table(values[name], cls, f"trajopt.{name}", source),
                     "trajopt", source,
                 )  # fmt: skip
         return _build(TrajoptOptions, values, "trajopt", source)
+
+
+#: The nested tables of ``[trajopt]`` and their dataclasses.
+_NESTED: dict[str, type] = {"weights": CostWeights, "variable_scales": VariableScales}
 
 
 def _checked_table(table: Any, cls: type, prefix: str, source: str | Path) -> dict[str, Any]:
@@ -247,6 +294,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "qp_solver": (str,),
     "linear_solver": (str,),
     "linear_solver_ordering": (str,),
+    "linear_solver_threads": (int,),
     "knots_per_phase": (int,),
     "dynamics": (str,),
     "friction": (str,),
@@ -268,6 +316,8 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "structured_derivatives": (bool,),
     "kernels": (str,),
     "hessian": (str,),
+    "variable_scaling": (bool,),
+    "variable_scales": (VariableScales,),
     "diagnose": (bool,),
     "print_level": (int,),
 }

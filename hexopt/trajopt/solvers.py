@@ -30,8 +30,10 @@ from numpy.typing import NDArray
 from hexopt.errors import HexoptError, SolverNotFoundError
 from hexopt.interrupt import deferred_interrupt
 from hexopt.trajopt.backends import BACKENDS, backend_for
+from hexopt.trajopt.blas import set_solver_blas_threads
 from hexopt.trajopt.options import QP_SOLVERS, SOLVERS, TrajoptOptions
 from hexopt.trajopt.progress import iteration_callback
+from hexopt.trajopt.scaling import scale_vector, scaled_nlp
 from hexopt.trajopt.transcription import WalkingNLP
 
 
@@ -86,7 +88,9 @@ def make_solver(
     """Create the CasADi solver for ``nlp``; returns it and the setup time [s].
 
     ``on_iteration(k)``, if given, is called after every iteration by back-ends that declare
-    an iteration callback (IPOPT, sqpmethod; not fatrop).
+    an iteration callback (IPOPT, sqpmethod; not fatrop). With ``variable_scaling`` (and a
+    back-end that declares it) the solver works on ``w / scale``
+    (:mod:`hexopt.trajopt.scaling`); :func:`run_solver` translates.
 
     Raises:
         SolverNotFoundError: the back-end (or the QP solver of sqpmethod) is not available.
@@ -97,6 +101,9 @@ def make_solver(
     backend = backend_for(options)
     if not backend.available(options):
         raise SolverNotFoundError(backend.display_name(options), available_solvers())
+    scale = _variable_scale(nlp, options, backend.capabilities_for(options).variable_scaling)
+    if scale is not None:
+        nlp = scaled_nlp(nlp, scale)
     settings = {"expand": options.expand, "print_time": False} | backend.settings(nlp, options)
     callback = None
     if backend.capabilities_for(options).iteration_callback:
@@ -115,7 +122,23 @@ def make_solver(
         ) from error
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
     setattr(solver, "hexopt_name", backend.display_name(options))
+    setattr(solver, "hexopt_scale", scale)  # the solver's variables are w / scale
     return solver, time.perf_counter() - start
+
+
+def _variable_scale(
+    nlp: WalkingNLP, options: TrajoptOptions, supported: bool
+) -> NDArray[np.float64] | None:
+    """The divisors of the solver's variables, or None for no scaling.
+
+    None when not asked, not supported by the back-end, or for an NLP that is not the knot
+    layout (such as the elastic one of the diagnosis).
+    """
+    knots = len(nlp.path_rows)
+    layout = knots > 0 and nlp.nv > 0 and knots * nlp.stage_size == nlp.w0.size
+    if not (options.variable_scaling and supported and layout):
+        return None
+    return scale_vector(options.variable_scales, nlp.nv, nlp.stage_size, knots)
 
 
 def _no_progress(iteration: int) -> None:
@@ -132,11 +155,14 @@ def run_solver(
             current iteration (:mod:`hexopt.interrupt`) and nothing of the run is returned.
 
     """
+    set_solver_blas_threads(options.linear_solver_threads)
+    scale = getattr(solver, "hexopt_scale", None)
+    s = np.ones(nlp.w0.size) if scale is None else scale
     start = time.perf_counter()
     try:
         with deferred_interrupt():
-            sol = solver(x0=nlp.w0, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
-        w = np.asarray(sol["x"]).ravel()
+            sol = solver(x0=nlp.w0 / s, lbx=nlp.lbw / s, ubx=nlp.ubw / s, lbg=nlp.lbg, ubg=nlp.ubg)
+        w = np.asarray(sol["x"]).ravel() * s
         objective = float(sol["f"])
     except RuntimeError as error:  # a back-end that throws instead of returning a status
         w = np.full(nlp.w0.shape, np.nan)

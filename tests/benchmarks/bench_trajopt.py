@@ -1,7 +1,9 @@
 """Benchmark of the whole-body trajectory NLP: an 8-step tripod walk over rough terrain.
 
-IPOPT levers: each ``--levers`` entry (``KERNELS:HESSIAN``; the first is the baseline, by
-default the SX virtual machine with the exact Hessian, i.e. the path before compiled kernels)
+IPOPT levers: each ``--levers`` entry (``KERNELS:HESSIAN``, optionally followed by
+``:KEY=VALUE`` changes of other ``[trajopt]`` options, e.g.
+``compiled:exact:linear_solver_threads=0``; the first is the baseline, by default the path
+before this work: the SX virtual machine, the exact Hessian and OpenBLAS's own thread count)
 is solved in its own forked process, the entries alternating for ``--rounds`` rounds so that
 all see the same machine. Per lever: iterations, solve time (wall and process CPU), the part
 spent in the NLP functions and the solver's own part, convergence and verification of the
@@ -27,7 +29,10 @@ from typing import Any
 
 DESCRIPTION = "whole-body NLP: 8-step Snake Monster tripod walk on rough terrain, levers, solvers"
 SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp")
-DEFAULT_LEVERS = "sx:exact,compiled:exact,compiled:gauss_newton,compiled:limited_memory"
+DEFAULT_LEVERS = (
+    "sx:exact:linear_solver_threads=0,compiled:exact:linear_solver_threads=0,"
+    "compiled:exact,compiled:gauss_newton,compiled:limited_memory"
+)
 #: Quoted from issue #13 (measured by another engineer on this machine kind; not run here).
 PEER_REFERENCE = {
     "source": "quoted reference figure from issue #13, not run by this benchmark (see #14)",
@@ -49,8 +54,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--levers",
         default=DEFAULT_LEVERS,
-        help=f"IPOPT settings KERNELS:HESSIAN, comma-separated, the first the baseline "
-        f"({DEFAULT_LEVERS})",
+        help=f"IPOPT settings KERNELS:HESSIAN[:KEY=VALUE...] ([trajopt] changes), "
+        f"comma-separated, the first the baseline ({DEFAULT_LEVERS})",
     )
     parser.add_argument("--rounds", type=int, default=2, help="alternating rounds of levers (2)")
     parser.add_argument("--max-iter", type=int, default=300, help="solver iteration limit")
@@ -80,10 +85,12 @@ def _peak_rss_mb() -> float:
 
 
 def _options(name: str, lever: str, args: argparse.Namespace) -> Any:
+    from hexopt.terrain.arguments import parse_params
     from hexopt.trajopt.options import TrajoptOptions
 
     solver_name, _, qp = name.partition("/")
-    kernels, _, hessian = lever.partition(":")
+    kernels, _, rest = lever.partition(":")
+    hessian, *changes = rest.split(":") if rest else [""]
     return TrajoptOptions(
         solver=solver_name,
         qp_solver=qp or "qpoases",
@@ -92,6 +99,7 @@ def _options(name: str, lever: str, args: argparse.Namespace) -> Any:
         kernels=kernels or "compiled",
         hessian=hessian or "exact",
         diagnose=False,
+        **parse_params(changes),
     )
 
 

@@ -20,12 +20,16 @@ class Capabilities:
             ``on_iteration`` progress and stopping work).
         stagewise_hessian: Needs a Lagrangian Hessian without coupling between knots, so the
             transcription leaves out cost terms that couple neighbouring knots (force rate).
+        variable_scaling: Can work on scaled variables (:mod:`hexopt.trajopt.scaling`); a
+            back-end given the stage structure cannot (its gap rows must keep an identity
+            block on the next knot's state).
 
     """
 
     custom_derivatives: bool
     iteration_callback: bool
     stagewise_hessian: bool
+    variable_scaling: bool = False
 
 
 class Backend(ABC):

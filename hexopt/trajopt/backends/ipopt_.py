@@ -14,7 +14,10 @@ class IpoptBackend(Backend):
     name = "ipopt"
     plugin = "ipopt"
     capabilities = Capabilities(
-        custom_derivatives=True, iteration_callback=True, stagewise_hessian=False
+        custom_derivatives=True,
+        iteration_callback=True,
+        stagewise_hessian=False,
+        variable_scaling=True,
     )
 
     def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
