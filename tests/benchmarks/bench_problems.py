@@ -5,7 +5,8 @@ NLP with the problem's own ``[trajopt]`` settings and with those settings change
 ``--baseline`` (default: ``linear_solver_ordering=auto``, MUMPS choosing its own ordering, as
 hexopt did before ``amd`` became the default). Each solve runs in its own forked process, one
 after the other, so both see the same machine. Reported per problem and setting: IPOPT status,
-iterations, solve wall and process CPU time, the part in the NLP functions; and the ratios
+iterations, verification of the written trajectory, solve wall and process CPU time, the part
+in the NLP functions; and the ratios
 (setting / baseline) with their geometric means. ``--baseline "kernels='sx'"`` measures the
 compiled kernels against the SX virtual machine.
 Run with ``hexopt bench problems``.
@@ -47,12 +48,14 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     from pathlib import Path
 
     from hexopt.io.problem import load_problem
+    from hexopt.io.trajectory_file import write_trajectory
     from hexopt.learning import compute_costmap
     from hexopt.paths import problems_dir
     from hexopt.pipeline.footsteps import plan_problem_footsteps
     from hexopt.robot import load_robot
     from hexopt.trajopt.optimize import finish, prepare_problem
     from hexopt.trajopt.solvers import make_solver, run_solver
+    from hexopt.verify import verify_trajectory
 
     problem = load_problem(problems_dir() / f"{name}.toml")
     terrain = problem.build_terrain()
@@ -67,9 +70,14 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     out = run_solver(solver, prepared.nlp, options, setup)
     cpu = time.process_time() - cpu
     result = finish(prepared, out, robot, terrain, options)
+    with tempfile.TemporaryDirectory() as folder:
+        path = write_trajectory(Path(folder) / "trajectory.npz", result.trajectory)
+        report = verify_trajectory(path, robot=robot)
     return {
         "status": out.status,
         "converged": result.converged,
+        "verified": report.passed,
+        "failed_checks": [c.name for c in report.failed],
         "iterations": out.iterations,
         "solve_s": round(out.solve_time, 2),
         "solve_cpu_s": round(cpu, 2),

@@ -2,7 +2,8 @@
 
 IPOPT levers: each ``--levers`` entry (``KERNELS:HESSIAN``, optionally followed by
 ``:KEY=VALUE`` changes of other ``[trajopt]`` options, e.g.
-``compiled:exact:linear_solver_threads=0``; the first is the baseline, by default the path
+``compiled:exact:linear_solver_threads=0`` or ``compiled:exact:variable_scales.force=0.5``
+(a dotted key sets a nested table); the first is the baseline, by default the path
 before this work: the SX virtual machine, the exact Hessian and OpenBLAS's own thread count)
 is solved in its own forked process, the entries alternating for ``--rounds`` rounds so that
 all see the same machine. Per lever: iterations, solve time (wall and process CPU), the part
@@ -91,16 +92,22 @@ def _options(name: str, lever: str, args: argparse.Namespace) -> Any:
     solver_name, _, qp = name.partition("/")
     kernels, _, rest = lever.partition(":")
     hessian, *changes = rest.split(":") if rest else [""]
-    return TrajoptOptions(
-        solver=solver_name,
-        qp_solver=qp or "qpoases",
-        knots_per_phase=args.knots_per_phase,
-        max_iter=args.sqp_max_iter if solver_name == "sqpmethod" else args.max_iter,
-        kernels=kernels or "compiled",
-        hessian=hessian or "exact",
-        diagnose=False,
-        **parse_params(changes),
-    )
+    table: dict[str, Any] = {
+        "solver": solver_name,
+        "qp_solver": qp or "qpoases",
+        "knots_per_phase": args.knots_per_phase,
+        "max_iter": args.sqp_max_iter if solver_name == "sqpmethod" else args.max_iter,
+        "kernels": kernels or "compiled",
+        "hessian": hessian or "exact",
+        "diagnose": False,
+    }
+    for key, value in parse_params(changes).items():  # "variable_scales.force" -> nested table
+        outer, _, inner = key.partition(".")
+        if inner:
+            table.setdefault(outer, {})[inner] = value
+        else:
+            table[key] = value
+    return TrajoptOptions.from_dict(table, source=f"--levers {lever}")
 
 
 def _one_solve(name: str, lever: str, plan: Any, terrain: Any, robot: Any, args: Any) -> dict:
