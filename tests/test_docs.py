@@ -79,7 +79,7 @@ def test_problem_reference_lists_every_key(site):
     from hexopt.io.problem import SECTIONS, TOP_KEYS
     from hexopt.terrain import terrain_names, terrain_parameters
     from hexopt.terrain.registry import FILE_KEYS
-    from hexopt.trajopt.options import CostWeights, TrajoptOptions
+    from hexopt.trajopt.options import CostWeights, TrajoptOptions, VariableScales
 
     text = built_text(site, "problem-file").replace("&quot;", '"')
     keys = set(re.findall(r"`([a-z_][a-z0-9_.]*)`", text))
@@ -88,7 +88,7 @@ def test_problem_reference_lists_every_key(site):
     expected = (
         (set(TOP_KEYS) - set(SECTIONS)) | set(FILE_KEYS) | {"file", "generator", "model", "dir"}
     )
-    for options in (GaitOptions, PlannerOptions, TrajoptOptions, CostWeights):
+    for options in (GaitOptions, PlannerOptions, TrajoptOptions, CostWeights, VariableScales):
         expected |= {f.name for f in dataclasses.fields(options)}
     for name in terrain_names():
         expected |= {name, *terrain_parameters(name)}

@@ -55,7 +55,7 @@ def options_table(cls: type) -> str:
         if f.default is not dataclasses.MISSING:
             default = _value(f.default)
         elif dataclasses.is_dataclass(f.type) or f.default_factory is not dataclasses.MISSING:
-            default = "see below" if f.name == "weights" else "(table)"
+            default = "see below" if f.name in ("weights", "variable_scales") else "(table)"
         else:
             default = "required"
         rows.append(f"| `{f.name}` | {default} | {meaning.get(f.name, '')} |")
@@ -98,13 +98,14 @@ def problems_table() -> str:
 def _tables() -> dict[str, Any]:
     from hexopt.footsteps.options import PlannerOptions
     from hexopt.gait.options import GaitOptions
-    from hexopt.trajopt.options import CostWeights, TrajoptOptions
+    from hexopt.trajopt.options import CostWeights, TrajoptOptions, VariableScales
 
     return {
         "gait": lambda: options_table(GaitOptions),
         "planner": lambda: options_table(PlannerOptions),
         "trajopt": lambda: options_table(TrajoptOptions),
         "weights": lambda: options_table(CostWeights),
+        "variable_scales": lambda: options_table(VariableScales),
         "terrains": terrains_table,
         "problems": problems_table,
     }

@@ -184,7 +184,7 @@ class TrajoptOptions:
     structured_derivatives: bool = True
     kernels: str = "compiled"
     hessian: str = "exact"
-    variable_scaling: bool = False
+    variable_scaling: bool = True
     variable_scales: VariableScales = field(default_factory=VariableScales)
     diagnose: bool = True
     print_level: int = 0

@@ -6,9 +6,12 @@ offsets of centimetres, accelerations of metres per second squared, forces in un
 ``m·g``), and IPOPT's inertia correction adds ``δ·I`` to the Hessian at nearly every iteration
 (its exact Hessian has a few directions of negative curvature, from the constraints): in the
 unscaled variables that ``δ`` swamps the small curvature of the large variables (the
-accelerations weigh ``1e-4`` in the cost), and IPOPT creeps. With ``s`` the typical sizes, the
-default problem took 43 iterations instead of 117 (``hexopt bench trajopt``,
-``hexopt bench problems``).
+accelerations weigh ``1e-4`` in the cost), and IPOPT creeps. With ``s`` the typical sizes
+(:class:`~hexopt.trajopt.options.VariableScales`, chosen from the physics, not tuned),
+``hexopt bench problems --baseline variable_scaling=False,linear_solver_threads=0`` measured
+43 IPOPT iterations instead of 117 on the default problem (0.34 of the process CPU time, one
+BLAS thread included), 48 instead of 99 on ``flat`` (0.35), 58 instead of 62 on ``gap``
+(0.72), 41 instead of 83 on ``real_dem`` (0.66); 40 instead of 46 on the 8-step bench walk.
 
 The scaled problem is exact, not an approximation: with ``S = diag(s)``,
 

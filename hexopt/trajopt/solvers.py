@@ -8,7 +8,8 @@ the transcription tests a solver's name. A back-end whose plugin is missing rais
 Known behaviour on the walking NLP (measured, see ``tests/benchmarks/bench_trajopt.py``): IPOPT
 gets the structured derivatives of :mod:`hexopt.trajopt.derivatives` (compiled kernels by
 default, the ``hessian`` option choosing exact, Gauss–Newton or limited-memory second
-derivatives; its values f and g come from the SX graph) and converges; fatrop
+derivatives; its values f and g come from the SX graph), works on scaled variables
+(:mod:`hexopt.trajopt.scaling`) and converges; fatrop
 gets CasADi's own derivatives (it accepts no custom ``hess_lag``), a manual stage structure
 (``nx = 2 nv``, ``nu = nv + 3 nf`` per knot) and no force-rate cost (it couples two stages);
 sqpmethod runs on the same problem but qpOASES is slow at this size (dense active-set) and the

@@ -4,7 +4,8 @@ IPOPT levers: each ``--levers`` entry (``KERNELS:HESSIAN``, optionally followed 
 ``:KEY=VALUE`` changes of other ``[trajopt]`` options, e.g.
 ``compiled:exact:linear_solver_threads=0`` or ``compiled:exact:variable_scales.force=0.5``
 (a dotted key sets a nested table); the first is the baseline, by default the path
-before this work: the SX virtual machine, the exact Hessian and OpenBLAS's own thread count)
+before this work: the SX virtual machine, the exact Hessian, OpenBLAS's own thread count and
+unscaled variables)
 is solved in its own forked process, the entries alternating for ``--rounds`` rounds so that
 all see the same machine. Per lever: iterations, solve time (wall and process CPU), the part
 spent in the NLP functions and the solver's own part, convergence and verification of the
@@ -31,7 +32,8 @@ from typing import Any
 DESCRIPTION = "whole-body NLP: 8-step Snake Monster tripod walk on rough terrain, levers, solvers"
 SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp")
 DEFAULT_LEVERS = (
-    "sx:exact:linear_solver_threads=0,compiled:exact:linear_solver_threads=0,"
+    "sx:exact:linear_solver_threads=0:variable_scaling=False,"
+    "compiled:exact:linear_solver_threads=0:variable_scaling=False,"
     "compiled:exact,compiled:gauss_newton,compiled:limited_memory"
 )
 #: Quoted from issue #13 (measured by another engineer on this machine kind; not run here).
