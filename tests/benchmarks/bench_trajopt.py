@@ -88,7 +88,7 @@ def _peak_rss_mb() -> float:
 
 
 def _options(name: str, lever: str, args: argparse.Namespace) -> Any:
-    from hexopt.terrain.arguments import parse_params
+    from hexopt.commands._terrain_options import parse_params
     from hexopt.trajopt.options import TrajoptOptions
 
     solver_name, _, qp = name.partition("/")
