@@ -1,43 +1,79 @@
-"""The RL experiment's truth masks and table."""
+"""The RL experiment's terrain sets, accuracy measure and tables."""
 
 import numpy as np
+import pytest
 
-from hexopt.learning.reinforcement.experiment import FAMILIES, MODELS, markdown_table, truth_masks
-from hexopt.terrain import generators
-
-
-def test_truth_masks_of_a_trench():
-    """On a 12 cm trench, the floor is hole, ground more than 3.54 cm + 1 cell from the rim is
-    safe, and the rim band is neither."""
-    terrain = generators.gap(length=1.0, width=0.4, start_x=0.4, gap_width=0.12, depth=0.25)
-    safe, hole = truth_masks(terrain)
-    x = terrain.x_coords
-    column = lambda x0: int(np.argmin(np.abs(x - x0)))  # noqa: E731
-    assert hole[:, column(0.46)].all() and not safe[:, column(0.46)].any()
-    assert safe[10:-10, column(0.3)].all()  # 10 cm before the trench
-    assert not safe[:, column(0.38)].any() and not hole[:, column(0.38)].any()  # 2 cm before
-
-
-def test_truth_masks_of_a_stone():
-    """The centre of a 10 cm stone is safe, the gap beside it a hole."""
-    terrain = generators.stepping_stones(
-        length=0.6, width=0.6, origin=(0.0, -0.3), stone_size=0.1, spacing=0.16, depth=0.2,
-        jitter=0.0, flat_start=0.0,
-    )  # fmt: skip
-    safe, hole = truth_masks(terrain)
-    iy, ix = terrain.cell_of(0.16, 0.0)
-    assert safe[iy, ix]
-    iy, ix = terrain.cell_of(0.24, 0.0)
-    assert hole[iy, ix] and not safe[iy, ix]
+from hexopt.errors import ConfigError
+from hexopt.learning.reinforcement.accuracy import map_accuracy, pooled
+from hexopt.learning.reinforcement.experiment import (
+    ACCURACY_FAMILIES,
+    FAMILIES,
+    MODELS,
+    markdown_table,
+)
+from hexopt.learning.reinforcement.terrain_sets import (
+    HELD_OUT_SEED,
+    TUNING_SEED,
+    held_out_terrain,
+    training_terrain,
+    tuning_terrain,
+)
 
 
-def test_markdown_table_lists_every_model_and_family():
-    """One row per model; each family's cell says k/n with a Wilson interval."""
-    table = {
-        f"{m}/{f}": {"walks": 2, "successes": 1, "rate": 0.5, "wilson95": [0.09, 0.91],
-                     "safe_accepted": 0.9, "holes_rejected": 0.95, "auc": 0.99}
-        for m in MODELS for f in FAMILIES
+def test_held_out_maps_are_in_the_target_ranges_and_apart_from_training():
+    """Held-out and tuning stones are ≥ 9 cm, trenches ≤ 12 cm; their seeds lie above every
+    training seed (training refuses them), and the two sets differ."""
+    for k in range(5):
+        assert held_out_terrain("stones", k).params["stone_size"] >= 0.09
+        assert tuning_terrain("stones", k).params["stone_size"] >= 0.09
+        assert held_out_terrain("trench", k).params["gap_width"] <= 0.12
+    assert held_out_terrain("stones", 0).seed == HELD_OUT_SEED >= TUNING_SEED >= 2**31
+    with pytest.raises(ConfigError):
+        training_terrain("stones", HELD_OUT_SEED)
+    a, b = held_out_terrain("trench", 0), tuning_terrain("trench", 0)
+    assert not np.array_equal(a.heightmap.heights, b.heightmap.heights)
+
+
+def test_the_exact_cost_meets_the_target_and_the_inverse_fails():
+    """A cost of 0 on safe cells and 1 elsewhere accepts every safe cell and rejects every hole
+    (AUC 1); its inverse does the opposite (AUC 0)."""
+    ft = held_out_terrain("stones", 0)
+    valid = np.ones(ft.heightmap.shape, bool)
+    exact = np.where(ft.safe, 0.0, 1.0)
+    good = map_accuracy(ft, exact, valid)
+    bad = map_accuracy(ft, 1.0 - exact, valid)
+    assert good["safe_accepted"] == 1.0 and good["holes_rejected"] == 1.0 and good["auc"] == 1.0
+    assert bad["safe_accepted"] == 0.0 and bad["holes_rejected"] == 0.0 and bad["auc"] == 0.0
+    both = pooled([good, bad])
+    assert both["safe_accepted"] == pytest.approx(0.5) and both["maps_meeting_target"] == 1
+    low, high = both["safe_accepted_wilson95"]
+    assert low < 0.5 < high
+
+
+def test_only_cells_beyond_the_start_platform_are_judged():
+    """Safe cells on the start platform (x ≤ 0.5 m) do not count: a cost that rejects only
+    them still accepts 100 % of the judged safe cells."""
+    ft = held_out_terrain("trench", 1)
+    x = ft.heightmap.x_coords[None, :].repeat(ft.heightmap.shape[0], axis=0)
+    cost = np.where(ft.hole | (x <= 0.5), 1.0, 0.0)
+    result = map_accuracy(ft, cost, np.ones(ft.heightmap.shape, bool))
+    assert result["safe_accepted"] == 1.0 and result["holes_rejected"] == 1.0
+
+
+def test_markdown_tables_list_every_model_and_family():
+    """One walk row per model; each family's cell says k/n with a Wilson interval; one accuracy
+    row per model and family with the pooled fractions."""
+    walk = {"walks": 2, "successes": 1, "rate": 0.5, "wilson95": [0.09, 0.91]}
+    acc = {
+        "maps": 10, "safe_accepted": 0.9, "safe_accepted_wilson95": [0.88, 0.92],
+        "holes_rejected": 0.95, "holes_rejected_wilson95": [0.94, 0.96],
+        "safe_accepted_worst_map": 0.8, "holes_rejected_worst_map": 0.9,
+        "maps_meeting_target": 7, "auc_mean": 0.99,
     }  # fmt: skip
-    text = markdown_table({"table": table})
+    summary = {
+        "table": {f"{m}/{f}": walk for m in MODELS for f in FAMILIES},
+        "accuracy": {f"{m}/{f}": acc for m in MODELS for f in ACCURACY_FAMILIES},
+    }
+    text = markdown_table(summary)
     assert all(f"| {m} |" in text for m in MODELS)
-    assert "1/2 (9–91 %)" in text and "90.0 % / 95.0 % / 0.99" in text
+    assert "1/2 (9–91 %)" in text and "90.0 % (88–92 %)" in text and "7/10" in text

@@ -94,3 +94,35 @@ def test_bad_options_are_refused():
         SteppingOptions(kp=0.0)
     with pytest.raises(ConfigError):
         SteppingOptions(fall_height=1.5)
+
+
+def test_a_body_rolled_over_falls(robot):
+    """Commanding the body to roll 0.9 rad (beyond fall_tilt 0.6 rad) is reported as a fall with
+    the worst stability."""
+    terrain = generators.flat(length=1.6, width=1.2, origin=(-0.5, -0.6))
+    node, command = _first_step(robot, terrain)
+    env = SteppingEnv(robot, terrain)
+    env.reset(node.body, node.feet)
+    rolled = command.body_before + [0, 0, 0, 0, 0.9, 0]
+    outcome = env.step(
+        StepCommand(
+            command.swing,
+            node.feet,
+            command.body_before,
+            rolled,
+            command.duration,
+            command.step_height,
+        )  # fmt: skip
+    )
+    assert outcome.fell and outcome.stability == -1.0
+
+
+def test_one_command_per_environment(robot):
+    """step_many with a command list of the wrong length is refused."""
+    terrain = generators.flat(length=1.6, width=1.2, origin=(-0.5, -0.6))
+    node, command = _first_step(robot, terrain)
+    sim = StepSimulator(SteppingOptions(workers=1))
+    envs = [sim.make_env(robot, terrain) for _ in range(2)]
+    with pytest.raises(ConfigError, match="one per environment"):
+        sim.step_many(envs, [command])
+    sim.close()

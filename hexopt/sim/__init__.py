@@ -1,4 +1,6 @@
-"""Physics in the loop: the MuJoCo model of a robot on a height field, replay of trajectories.
+"""Physics in the loop: MuJoCo model of a robot on a height field, replay, step simulator.
+
+The step simulator (:mod:`.stepping`) simulates one footstep at a time in many environments.
 
 MuJoCo picks its OpenGL backend when it is first imported: ``MUJOCO_GL`` defaults to ``egl``
 here (offscreen, no display), before any module of this package imports ``mujoco``.
@@ -15,7 +17,13 @@ from hexopt.sim.metrics import FallCriteria, ReplayMetrics, WalkCriteria
 from hexopt.sim.model import SimModel, build_sim_model
 from hexopt.sim.options import SimOptions
 from hexopt.sim.replay import ReplayResult, replay_trajectory
-from hexopt.sim.steps import StepCommand, StepSimulator, StepStability
+from hexopt.sim.stepping import (
+    StepCommand,
+    StepOutcome,
+    SteppingEnv,
+    SteppingOptions,
+    StepSimulator,
+)
 
 __all__ = [
     "FallCriteria",
@@ -25,8 +33,10 @@ __all__ = [
     "SimModel",
     "SimOptions",
     "StepCommand",
+    "StepOutcome",
     "StepSimulator",
-    "StepStability",
+    "SteppingEnv",
+    "SteppingOptions",
     "WalkCriteria",
     "build_sim_model",
     "replay_trajectory",

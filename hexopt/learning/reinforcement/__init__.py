@@ -1,6 +1,7 @@
 """Reinforcement learning of the terrain cost from simulated walks (the report's third learner).
 
-Episodes on random terrains (:mod:`.terrains`, :mod:`.episodes`) choose footsteps among the
+Episodes on random terrains (:mod:`hexopt.terrain.families`, :mod:`.terrain_sets`,
+:mod:`.episodes`) choose footsteps among the
 footstep search's expansion by a value function linear in the template features under each
 foot (:mod:`.value_function`); each step is simulated in MuJoCo
 (:mod:`hexopt.sim.stepping`) and rewarded by its stability (:mod:`.rewards`); the returns of

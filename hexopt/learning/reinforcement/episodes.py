@@ -53,7 +53,8 @@ class EpisodeConfig:
             or an edge does to it).
         explore_radius: Radius [m] of the exploring foothold draw.
         max_steps: Steps before the episode stops.
-        goal_x: Goal ``x`` [m] of the goal-directed variant (start at the origin, facing +x).
+        goal_x: Goal ``x`` [m] of the goal-directed variant (start at the origin, facing +x;
+            beyond the farthest trench of :mod:`hexopt.terrain.families`, which ends by 1.2 m).
         goal_tolerance: Goal radius [m].
         children: Children of the expansion the value function chooses among.
         hold_tolerance: Landing error and slip [m] below which a foot held.
@@ -66,7 +67,7 @@ class EpisodeConfig:
     epsilon: float = 0.3
     explore_radius: float = 0.08
     max_steps: int = 30
-    goal_x: float = 1.0
+    goal_x: float = 1.4
     goal_tolerance: float = 0.08
     children: int = 64
     hold_tolerance: float = 0.02

@@ -17,6 +17,7 @@ continues from it. At the end: ``DIR/model.json`` (the extracted cost, an L1-LR 
 
 from __future__ import annotations
 
+import functools
 import json
 import time
 from collections.abc import Callable
@@ -38,17 +39,23 @@ from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, Episo
 from hexopt.learning.reinforcement.extraction import calibrate, extract_model
 from hexopt.learning.reinforcement.returns import discounted_returns, goal_returns
 from hexopt.learning.reinforcement.rewards import RewardConfig
-from hexopt.learning.reinforcement.terrains import check_families, draw_terrain
+from hexopt.learning.reinforcement.terrain_sets import check_families, training_terrain
 from hexopt.learning.reinforcement.value_function import LinearValue
 
 CHECKPOINT = "checkpoint.npz"
-#: Bank and bandwidth of the value's template features: the seed's 115 templates with a wide
-#: kernel. At the seed's h = 50 m⁻² every feature of a patch crossing a 10–25 cm drop is
-#: exp(−50 · ~1 m²) ≈ 0, so a stone top of 9 cm and the floor beside it look alike; at
-#: h = 1 m⁻² they differ. Measured (logistic regression on exact truth of held-out stones
-#: 9–14 cm and trenches 4–12 cm): h = 50 accepts 35 % of safe stone cells, h = 3: 98.5 %,
-#: h = 1: 100 %, all rejecting 100 % of the stone holes and 97 % of the trench floors.
-DEFAULT_BANK, DEFAULT_H = "115", 1.0
+#: Features of the value: the default L1-LR model's robust template features (the seed's 115
+#: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
+#: clipped at ±3 cm, h = 50 m⁻²). A floor wider than the patch looks like flat ground to any
+#: patch feature; the seed's 11 × 11 cm patch is narrower than a trench or a gap where stones
+#: are missing. Measured (a linear logistic fit on the exact truth of 4 + 4 tuning maps of stones
+#: ≥ 9 cm and trenches ≤ 12 cm, AUC on the other half): 11 × 11 templates at h = 1 m⁻² 0.896,
+#: these features 0.995 — the upper bound of what a cost linear in them can rank.
+DEFAULT_BANK, DEFAULT_H = "115", 50.0
+
+
+def value_features(resolution: float) -> FeatureSpec:
+    """The feature spec of the value function (and of the extracted model) at ``resolution``."""
+    return FeatureSpec.robust(DEFAULT_BANK, DEFAULT_H, resolution)
 
 
 @dataclass(frozen=True)
@@ -63,7 +70,8 @@ class LearnerConfig:
             ground lies between start and goal, so returns that grow towards the goal first
             credit rough-ground features for coming late) and 0.90–0.99 after 26.
         episodes: Episodes in all.
-        families: Terrain families drawn from (:mod:`.terrains`).
+        families: Terrain families drawn from (:mod:`hexopt.terrain.families`, training seeds:
+            :mod:`.terrain_sets`).
         seed: Seed of the whole run.
         parallel: Environments simulated together (one batch).
         learning_rate: Normalised gradient step ``α`` in (0, 2).
@@ -202,10 +210,11 @@ class _World:
         self.geom = LegGeometry.from_robot(self.robot)
         self.gait = make_gait(GaitOptions(), self.robot.leg_names, self.robot.hip_positions)
         self.sim = StepSimulator(SteppingOptions(workers=config.parallel))
-        self.spec = FeatureSpec.templates(DEFAULT_BANK, DEFAULT_H, config.resolution)
+        self.spec = value_features(config.resolution)
         self.scaling = feature_scaling(self.spec, config.families, config.resolution)
 
 
+@functools.lru_cache(maxsize=8)
 def feature_scaling(
     spec: FeatureSpec, families: tuple[str, ...], resolution: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -214,14 +223,18 @@ def feature_scaling(
     One map of each training family (seed 0). The value function sees standardised features
     ``(φ − mean) / std``: the raw template features are strongly correlated and far from
     zero-mean, which makes plain gradient descent crawl; standardising keeps the value linear
-    in the features (the extracted model folds the scaling into its weights).
+    in the features (the extracted model folds the scaling into its weights). Cached per
+    process (the arrays are read-only).
     """
     blocks = []
     for family in families:
-        features = cell_features(draw_terrain(family, 0, resolution), spec)
+        features = cell_features(training_terrain(family, 0, resolution).heightmap, spec)
         blocks.append(features[np.isfinite(features).all(axis=2)].astype(np.float64))
     stacked = np.concatenate(blocks)
-    return stacked.mean(axis=0), np.maximum(stacked.std(axis=0), 1e-6)
+    mean, std = stacked.mean(axis=0), np.maximum(stacked.std(axis=0), 1e-6)
+    mean.setflags(write=False)
+    std.setflags(write=False)
+    return mean, std
 
 
 def _episode(
@@ -230,7 +243,7 @@ def _episode(
     rng = np.random.default_rng([config.seed, index])
     family = config.families[int(rng.integers(len(config.families)))]
     terrain_seed = int(rng.integers(2**31))
-    terrain = draw_terrain(family, terrain_seed, config.resolution)
+    terrain = training_terrain(family, terrain_seed, config.resolution).heightmap
     mean, std = world.scaling
     features = (cell_features(terrain, world.spec) - mean) / std
     u = np.nan_to_num(features) @ state.value.theta
