@@ -6,7 +6,7 @@ import pytest
 from hexopt.errors import ConfigError
 from hexopt.learning.reinforcement.accuracy import map_accuracy, pooled
 from hexopt.learning.reinforcement.experiment import (
-    ACCURACY_FAMILIES,
+    ACCURACY_SETS,
     FAMILIES,
     MODELS,
     markdown_table,
@@ -21,12 +21,17 @@ from hexopt.learning.reinforcement.terrain_sets import (
 
 
 def test_held_out_maps_are_in_the_target_ranges_and_apart_from_training():
-    """Held-out and tuning stones are ≥ 9 cm, trenches ≤ 12 cm; their seeds lie above every
+    """Held-out and tuning stones are ≥ 9 cm, trenches ≤ 12 cm, in both kinds; target stones
+    have the benchmark's 20 % missing, 3.5 cm gaps and 18 cm drops; their seeds lie above every
     training seed (training refuses them), and the two sets differ."""
     for k in range(5):
-        assert held_out_terrain("stones", k).params["stone_size"] >= 0.09
-        assert tuning_terrain("stones", k).params["stone_size"] >= 0.09
-        assert held_out_terrain("trench", k).params["gap_width"] <= 0.12
+        for kind in ("target", "family"):
+            assert held_out_terrain("stones", k, kind=kind).params["stone_size"] >= 0.09
+            assert tuning_terrain("stones", k, kind=kind).params["stone_size"] >= 0.09
+            assert held_out_terrain("trench", k, kind=kind).params["gap_width"] <= 0.12
+        params = held_out_terrain("stones", k).params
+        assert params["missing"] == 0.2 and params["depth"] == 0.18
+        assert params["spacing"] - params["stone_size"] == pytest.approx(0.035)
     assert held_out_terrain("stones", 0).seed == HELD_OUT_SEED >= TUNING_SEED >= 2**31
     with pytest.raises(ConfigError):
         training_terrain("stones", HELD_OUT_SEED)
@@ -72,7 +77,7 @@ def test_markdown_tables_list_every_model_and_family():
     }  # fmt: skip
     summary = {
         "table": {f"{m}/{f}": walk for m in MODELS for f in FAMILIES},
-        "accuracy": {f"{m}/{f}": acc for m in MODELS for f in ACCURACY_FAMILIES},
+        "accuracy": {f"{m}/{f}": acc for m in MODELS for f in ACCURACY_SETS},
     }
     text = markdown_table(summary)
     assert all(f"| {m} |" in text for m in MODELS)

@@ -104,3 +104,40 @@ def test_cli_refuses_an_unknown_family_before_writing(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "hexopt: error" in err and "moon" in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_truth_sample_takes_only_judged_safe_and_hole_cells():
+    """The cells sampled for the truth calibration are the map's judged safe cells (flagged
+    safe) and hole cells (flagged not), at most n of each, with their own features."""
+    from hexopt.learning.reinforcement.accuracy import judged_cells
+    from hexopt.learning.reinforcement.learner import truth_sample
+    from hexopt.learning.reinforcement.terrain_sets import training_terrain
+
+    ft = training_terrain("stones", 5)
+    valid = np.ones(ft.heightmap.shape, bool)
+    safe, hole = judged_cells(ft, valid)
+    marker = np.where(safe, 1.0, np.where(hole, -1.0, 0.0))
+    features = np.stack([marker, np.zeros_like(marker)], axis=2)
+    phi, is_safe = truth_sample(ft, features, 50, np.random.default_rng(0))
+    assert is_safe.sum() == 50 and (~is_safe).sum() == 50
+    assert np.all(phi[is_safe, 0] == 1.0) and np.all(phi[~is_safe, 0] == -1.0)
+
+
+def test_final_calibration_follows_the_chosen_data():
+    """'truth' puts the 0.5 line below 95 % of the sampled safe cells' values and above every
+    hole's (here); 'held' keeps the learning loop's held-feet fit."""
+    from hexopt.learning.reinforcement.learner import LearnerState, final_calibration
+    from hexopt.learning.reinforcement.value_function import LinearValue
+
+    value = LinearValue(np.array([0.0, 1.0, 0.0]))  # u = the single feature
+    state = LearnerState(value, scale=0.7, offset=0.1)
+    state.truth_features = [np.array([u]) for u in np.r_[np.linspace(1, 2, 10), -np.ones(10)]]
+    state.truth_safe = [True] * 10 + [False] * 10
+    scale, offset = final_calibration(LearnerConfig(calibration="truth"), state)
+    safe_u = np.linspace(1, 2, 10)
+    accepted = scale * safe_u + offset > 0  # cost σ(−(a u + c)) < 0.5
+    assert scale > 0 and scale * -1.0 + offset < 0
+    assert accepted.sum() == 9  # the lowest safe value lies at the 5 % quantile's line or below
+    assert final_calibration(LearnerConfig(calibration="held"), state) == (0.7, 0.1)
+    with pytest.raises(ConfigError):
+        LearnerConfig(calibration="held-out")

@@ -73,9 +73,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _register_solvers(sub)
     rl = sub.add_parser("rl", help="RL cost vs L1-LR, forest, oracle, geometric: walks in MuJoCo")
     rl.add_argument("--out", type=Path, default=Path("rl_experiment"), help="output folder")
-    rl.add_argument("--seeds", type=int, default=10, help="held-out maps walked per family [10]")
+    rl.add_argument("--seeds", type=int, default=10, help="maps walked per family [10]")
+    rl.add_argument("--accuracy-seeds", type=int, default=20, help="maps scored per family [20]")
     rl.add_argument(
-        "--accuracy-seeds", type=int, default=20, help="held-out maps scored per family [20]"
+        "--maps", choices=("held-out", "tuning"), default="held-out", help="map set [held-out]"
     )
     rl.add_argument("--rl", default="rl", help="RL model: 'rl' (shipped) or a file [rl]")
     rl.set_defaults(func=run_rl)
@@ -87,7 +88,11 @@ def run_rl(args: argparse.Namespace) -> int:
     from hexopt.learning.reinforcement.experiment import markdown_table, run_rl_experiment
 
     summary = run_rl_experiment(
-        args.out, seeds=args.seeds, accuracy_seeds=args.accuracy_seeds, rl_model=args.rl
+        args.out,
+        seeds=args.seeds,
+        accuracy_seeds=args.accuracy_seeds,
+        maps=args.maps,
+        rl_model=args.rl,
     )
     print(markdown_table(summary))
     print(f"wrote rl_experiment.csv/.md/.png/.json in {args.out} ({summary['wall_time_s']} s)")

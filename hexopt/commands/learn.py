@@ -23,11 +23,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--terrains",
         default="stones,trench,rubble",
         metavar="FAMILIES",
-        help="comma-separated terrain families (stones, trench, rubble, blocks, stairs, flat)",
+        help="comma-separated families of hexopt.terrain.families "
+        "(stones, trench, stairs, rubble, slope, blocks, dem) [stones,trench,rubble]",
     )
     rl.add_argument("--seed", type=int, default=0, help="seed of the run [0]")
     rl.add_argument("--parallel", type=int, default=2, help="environments stepped together [2]")
     rl.add_argument("--robot", default="snake_monster", help="robot [snake_monster]")
+    rl.add_argument(
+        "--calibration",
+        choices=("truth", "held"),
+        default="truth",
+        help="what the model's 0.5 line is fitted to: the training maps' exact safe/hole cells "
+        "or which simulated feet held [truth]",
+    )
     rl.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     rl.set_defaults(func=run_rl)
 
@@ -45,7 +53,7 @@ def run_rl(args: argparse.Namespace) -> int:
     families = tuple(f.strip() for f in args.terrains.split(",") if f.strip())
     config = LearnerConfig(
         variant=args.variant, episodes=args.episodes, families=families, seed=args.seed,
-        parallel=args.parallel, robot=args.robot,
+        parallel=args.parallel, robot=args.robot, calibration=args.calibration,
     )  # fmt: skip
     state, model = learn(config, args.out)
     rows = state.rows

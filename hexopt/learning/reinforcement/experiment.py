@@ -2,9 +2,9 @@
 
 **Protocol.** Held-out maps (:func:`~.terrain_sets.held_out_terrain`: seeds no training or
 tuning run ever draws) of two families the RL model trained on — ``stones`` of side 9–16 cm
-and ``trench`` of 4–12 cm width, issue 12's target ranges — and of a family absent from its
-training (``blocks``; the run refuses an RL model that trained on it). On each map every cost
-model gives a cost map:
+and ``trench`` of 4–12 cm width, issue 12's target (the ``"target"`` kind) — and of a family
+absent from its training (``blocks``; the run refuses an RL model that trained on it). On each
+map every cost model gives a cost map:
 
 - ``rl``: the shipped RL model (``--model rl``) or ``--rl FILE``;
 - ``l1lr``: the shipped default L1-LR model;
@@ -19,10 +19,14 @@ step by step in MuJoCo (:func:`.walks.plan_and_walk`): success = a plan was foun
 simulated step held (no fall, no lost contact, slip ≤ 2 cm). Rates carry Wilson 95 %
 intervals.
 
-**Cost-map accuracy** (:mod:`.accuracy`) on ``accuracy_seeds`` maps per family of stones and
-trenches (the first ``seeds`` of them are the walked ones): safe cells accepted, hole cells
-rejected, pooled with Wilson intervals, the worst map, the maps meeting the target by
-themselves, and the AUC.
+**Cost-map accuracy** (:mod:`.accuracy`) on ``accuracy_seeds`` maps of each of
+:data:`ACCURACY_SETS` — target stones and trenches (the first ``seeds`` of them are the walked
+ones) and stones over the family's whole range: safe cells accepted, hole cells rejected,
+pooled with Wilson intervals, the worst map, the maps meeting the target by themselves, and
+the AUC.
+
+``maps="tuning"`` (``--maps tuning``) runs the same on the tuning maps instead: where the
+calibration of the RL cost was chosen, never where it is reported.
 
 Writes ``rl_experiment.csv`` (one row per walk), ``rl_accuracy.csv`` (one row per map ×
 model), ``rl_experiment.md`` (the tables), ``rl_experiment.png`` (success rates with
@@ -55,8 +59,13 @@ from hexopt.learning.reinforcement.terrain_sets import held_out_terrain, tuning_
 from hexopt.terrain.heightmap import HeightMap
 
 FAMILIES = ("stones", "trench", "blocks")
-#: Families with exact holes, where the cost-map accuracy is measured.
-ACCURACY_FAMILIES = ("stones", "trench")
+#: Map sets where the cost-map accuracy is measured: name → (family, kind of
+#: :mod:`.terrain_sets`). Issue 12's target is judged on the first two.
+ACCURACY_SETS = {
+    "stones": ("stones", "target"),
+    "trench": ("trench", "target"),
+    "stones, family range": ("stones", "family"),
+}
 #: The family the RL model must not have trained on.
 ABSENT_FAMILY = "blocks"
 MODELS = ("rl", "l1lr", "forest", "oracle", "geometric")
@@ -64,6 +73,8 @@ MODELS = ("rl", "l1lr", "forest", "oracle", "geometric")
 GOAL_X = 1.4
 #: Tuning maps of the forest start at this index (the calibration's are 0, 1, ...).
 FOREST_TUNING_INDEX = 1000
+#: The map sets the experiment can run on.
+MAP_SETS = {"held-out": held_out_terrain, "tuning": tuning_terrain}
 
 
 def _forest(n_terrains: int, families: tuple[str, ...], seed: int) -> Any:
@@ -113,6 +124,7 @@ def run_rl_experiment(
     *,
     seeds: int = 10,
     accuracy_seeds: int = 20,
+    maps: str = "held-out",
     rl_model: str | Path = "rl",
     forest_terrains: int = 6,
     seed: int = 0,
@@ -121,16 +133,30 @@ def run_rl_experiment(
 ) -> dict[str, Any]:
     """Run the protocol of the module doc into folder ``out``; return the summary.
 
+    Args:
+        out: Output folder.
+        seeds: Maps walked per family (0: accuracy only).
+        accuracy_seeds: Maps of stones and trenches scored (at least ``seeds``).
+        maps: ``"held-out"`` (the report) or ``"tuning"`` (where choices are made).
+        rl_model: The RL model (name or file).
+        forest_terrains: Tuning maps the forest trains on.
+        seed: Seed of the forest.
+        progress: Show a progress bar.
+        on_row: Called with every walk row as it is measured.
+
     Raises:
-        ConfigError: the RL model trained on the held-out family, or ``seeds`` < 1.
+        ConfigError: the RL model trained on the held-out family, bad counts or ``maps``.
 
     """
     from hexopt.learning.reinforcement.walks import plan_and_walk
     from hexopt.progress import progress_bar
     from hexopt.robot import load_robot
 
-    if seeds < 1 or accuracy_seeds < 1:
-        raise ConfigError("seeds", (seeds, accuracy_seeds), "need at least one map per family")
+    if seeds < 0 or accuracy_seeds < max(1, seeds):
+        raise ConfigError("seeds", (seeds, accuracy_seeds), "need seeds ≥ 0, accuracy ≥ seeds")
+    if maps not in MAP_SETS:
+        raise ConfigError("maps", maps, f"must be one of {', '.join(MAP_SETS)}")
+    draw = MAP_SETS[maps]
     rl_info = _rl_info(rl_model)
     folder = ensure_output_dir(out)
     robot = load_robot("snake_monster")
@@ -141,16 +167,18 @@ def run_rl_experiment(
     models["geometric"] = "geometric"
     forest_time = time.perf_counter() - t0
     walks: list[dict[str, Any]] = []
-    maps: list[dict[str, Any]] = []
-    jobs = [(f, k) for f in FAMILIES for k in range(seeds)]
-    jobs += [(f, k) for f in ACCURACY_FAMILIES for k in range(seeds, accuracy_seeds)]
-    for family, k in progress_bar(jobs, desc="experiments rl", disable=not progress):
-        ft = held_out_terrain(family, k)
+    scored: list[dict[str, Any]] = []
+    jobs = [(f, "target", k) for f in FAMILIES for k in range(seeds)]
+    jobs += [(family, kind, k) for family, kind in ACCURACY_SETS.values()
+             for k in range(accuracy_seeds) if (family, "target", k) not in jobs]  # fmt: skip
+    sets = {v: name for name, v in ACCURACY_SETS.items()}
+    for family, kind, k in progress_bar(jobs, desc="experiments rl", disable=not progress):
+        ft = draw(family, k, kind=kind)
         for name, (cost, valid) in _cost_maps(ft.heightmap, models).items():
-            if family in ACCURACY_FAMILIES:
-                maps.append({"family": family, "seed": ft.seed, "model": name,
-                             **map_accuracy(ft, cost, valid)})  # fmt: skip
-            if k >= seeds:
+            if (family, kind) in sets and k < accuracy_seeds:
+                scored.append({"set": sets[family, kind], "seed": ft.seed, "model": name,
+                               **map_accuracy(ft, cost, valid)})  # fmt: skip
+            if k >= seeds or kind != "target":
                 continue
             t1 = time.perf_counter()
             plan, outcome, reason = plan_and_walk(robot, ft.heightmap, cost, valid, GOAL_X)
@@ -167,10 +195,11 @@ def run_rl_experiment(
             walks.append(row)
             if on_row is not None:
                 on_row(row)
-    summary = _summary(walks, maps, seeds, accuracy_seeds, rl_info, str(rl_model))
+    summary = _summary(walks, scored, seeds, accuracy_seeds, rl_info, str(rl_model))
+    summary["maps"] = maps
     summary["forest_training_time_s"] = round(forest_time, 1)
     summary["wall_time_s"] = round(time.perf_counter() - t0, 1)
-    _write(folder, walks, maps, summary)
+    _write(folder, walks, scored, summary)
     return summary
 
 
@@ -194,9 +223,9 @@ def _summary(
                 "rate": k / len(sel) if sel else float("nan"),
                 "wilson95": list(wilson_interval(k, len(sel))),
             }
-        for family in ACCURACY_FAMILIES:
-            sel = [m for m in maps if m["model"] == model and m["family"] == family]
-            accuracy[f"{model}/{family}"] = pooled(sel)
+        for name in ACCURACY_SETS:
+            sel = [m for m in maps if m["model"] == model and m["set"] == name]
+            accuracy[f"{model}/{name}"] = pooled(sel)
     return {
         "protocol": "hexopt experiments rl (hexopt.learning.reinforcement.experiment)",
         "rl_model": rl,
@@ -226,17 +255,19 @@ def markdown_table(summary: dict[str, Any]) -> str:
         cells = []
         for family in FAMILIES:
             t = summary["table"][f"{model}/{family}"]
-            cells.append(f"{t['successes']}/{t['walks']} ({_percent(t['wilson95'])})")
+            cells.append(
+                f"{t['successes']}/{t['walks']} ({_percent(t['wilson95'])})" if t["walks"] else "–"
+            )
         lines.append(f"| {model} | " + " | ".join(cells) + " |")
     lines += [
         "",
-        "| cost model | family | safe accepted (95 % CI) | holes rejected (95 % CI) "
+        "| cost model | maps | safe accepted (95 % CI) | holes rejected (95 % CI) "
         "| worst map | maps meeting both targets | AUC |",
         "|---|---|---|---|---|---|---|",
     ]
     for model in MODELS:
-        for family in ACCURACY_FAMILIES:
-            a = summary["accuracy"][f"{model}/{family}"]
+        for name in ACCURACY_SETS:
+            a = summary["accuracy"][f"{model}/{name}"]
             worst = (
                 "–"
                 if a["safe_accepted_worst_map"] is None
@@ -245,7 +276,7 @@ def markdown_table(summary: dict[str, Any]) -> str:
             )
             auc = "–" if a["auc_mean"] is None else f"{a['auc_mean']:.3f}"
             lines.append(
-                f"| {model} | {family} | {100 * a['safe_accepted']:.1f} % "
+                f"| {model} | {name} | {100 * a['safe_accepted']:.1f} % "
                 f"({_percent(a['safe_accepted_wilson95'])}) | {100 * a['holes_rejected']:.1f} % "
                 f"({_percent(a['holes_rejected_wilson95'])}) | {worst} | "
                 f"{a['maps_meeting_target']}/{a['maps']} | {auc} |"
@@ -264,11 +295,13 @@ def _csv(rows: list[dict[str, Any]]) -> str:
 def _write(
     folder: Path, walks: list[dict[str, Any]], maps: list[dict[str, Any]], summary: dict[str, Any]
 ) -> None:
-    write_text_atomic(folder / "rl_experiment.csv", _csv(walks))
+    if walks:
+        write_text_atomic(folder / "rl_experiment.csv", _csv(walks))
     write_text_atomic(folder / "rl_accuracy.csv", _csv(maps))
     write_text_atomic(folder / "rl_experiment.md", markdown_table(summary))
     write_json_atomic(folder / "rl_experiment.json", summary)
-    plot_summary(summary, folder / "rl_experiment.png")
+    if walks:
+        plot_summary(summary, folder / "rl_experiment.png")
 
 
 def plot_summary(summary: dict[str, Any], path: str | Path) -> Path:

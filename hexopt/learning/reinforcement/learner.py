@@ -33,16 +33,19 @@ from hexopt.errors import ConfigError, InputFileError
 from hexopt.io.atomic import ensure_output_dir, write_npz_atomic
 from hexopt.learning.model import FeatureSpec
 from hexopt.learning.model_io import save_model
+from hexopt.learning.reinforcement.accuracy import judged_cells
 from hexopt.learning.reinforcement.cell_features import cell_features, feature_count
 from hexopt.learning.reinforcement.curve import plot_curve, success_rates, write_curve_csv
 from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, EpisodeRecord
-from hexopt.learning.reinforcement.extraction import calibrate, extract_model
+from hexopt.learning.reinforcement.extraction import calibrate, calibrate_truth, extract_model
 from hexopt.learning.reinforcement.returns import discounted_returns, goal_returns
 from hexopt.learning.reinforcement.rewards import RewardConfig
 from hexopt.learning.reinforcement.terrain_sets import check_families, training_terrain
 from hexopt.learning.reinforcement.value_function import LinearValue
+from hexopt.terrain.families import FamilyTerrain
 
 CHECKPOINT = "checkpoint.npz"
+CALIBRATIONS = ("truth", "held")
 #: Features of the value: the default L1-LR model's robust template features (the seed's 115
 #: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
 #: clipped at ±3 cm, h = 50 m⁻²). A floor wider than the patch looks like flat ground to any
@@ -80,6 +83,11 @@ class LearnerConfig:
         resolution: Terrain resolution [m/cell].
         rewards: Reward terms (its ``variant`` is overridden by ``variant``).
         episode: Episode settings.
+        calibration: Data the written model's 0.5 line is fitted to (:mod:`.extraction`):
+            ``"truth"`` (default): the exact safe and hole cells of the training episodes' own
+            maps; ``"held"``: which simulated feet held (what the learning loop's search uses
+            either way).
+        truth_cells: Safe and hole cells (each) sampled per training map for ``"truth"``.
 
     """
 
@@ -94,12 +102,18 @@ class LearnerConfig:
     resolution: float = 0.01
     rewards: RewardConfig = field(default_factory=RewardConfig)
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+    calibration: str = "truth"
+    truth_cells: int = 300
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "families", check_families(tuple(self.families)))
+        if self.calibration not in CALIBRATIONS:
+            raise ConfigError(
+                "calibration", self.calibration, f"must be one of {', '.join(CALIBRATIONS)}"
+            )
         object.__setattr__(self, "rewards", RewardConfig(**{**asdict(self.rewards),
                                                             "variant": self.variant}))  # fmt: skip
-        for name in ("episodes", "parallel", "epochs"):
+        for name in ("episodes", "parallel", "epochs", "truth_cells"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ConfigError(name, value, "must be a positive integer")
@@ -109,9 +123,14 @@ class LearnerConfig:
             raise ConfigError("learning_rate", self.learning_rate, "must lie in (0, 2)")
 
     def key(self) -> dict[str, Any]:
-        """What a checkpoint must match to be continued (everything but ``episodes``)."""
+        """What a checkpoint must match to be continued.
+
+        Everything but ``episodes`` and ``calibration`` (which only changes how the written
+        model is scaled: a finished run can be written again with the other one).
+        """
         data = asdict(self)
         data.pop("episodes")
+        data.pop("calibration")
         return json.loads(json.dumps(data))
 
 
@@ -124,6 +143,8 @@ class LearnerState:
     offset: float = 0.0
     foot_features: list[NDArray[np.float64]] = field(default_factory=list)
     foot_held: list[bool] = field(default_factory=list)
+    truth_features: list[NDArray[np.float64]] = field(default_factory=list)
+    truth_safe: list[bool] = field(default_factory=list)
     rows: list[dict[str, Any]] = field(default_factory=list)
     wall_time: float = 0.0
 
@@ -153,6 +174,19 @@ def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) ->
         state.scale, state.offset = calibrate(u, state.foot_held)
 
 
+def final_calibration(config: LearnerConfig, state: LearnerState) -> tuple[float, float]:
+    """``(scale, offset)`` of the written model: fitted to ``config.calibration``'s data.
+
+    ``"truth"`` is :func:`~.extraction.calibrate_truth` on the terrain values of the training
+    maps' sampled safe and hole cells; without both kinds (no training family with holes) it
+    falls back to the held-feet fit of the learning loop.
+    """
+    safe = np.asarray(state.truth_safe, dtype=bool)
+    if config.calibration == "truth" and safe.any() and not safe.all():
+        return calibrate_truth(state.value.terrain_value(np.stack(state.truth_features)), safe)
+    return state.scale, state.offset
+
+
 def _save_checkpoint(path: Path, config: LearnerConfig, state: LearnerState) -> None:
     n = state.value.n_features
     feats = np.stack(state.foot_features) if state.foot_features else np.zeros((0, n))
@@ -162,6 +196,8 @@ def _save_checkpoint(path: Path, config: LearnerConfig, state: LearnerState) -> 
         calibration=np.array([state.scale, state.offset]),
         foot_features=feats,
         foot_held=np.asarray(state.foot_held, dtype=bool),
+        truth_features=np.stack(state.truth_features) if state.truth_features else np.zeros((0, n)),
+        truth_safe=np.asarray(state.truth_safe, dtype=bool),
         meta=np.array(
             json.dumps({"config": config.key(), "rows": state.rows, "wall_time": state.wall_time})
         ),  # fmt: skip
@@ -180,6 +216,8 @@ def _load_checkpoint(path: Path, config: LearnerConfig) -> LearnerState | None:
                 float(data["calibration"][1]),
                 list(data["foot_features"]),
                 [bool(h) for h in data["foot_held"]],
+                list(data["truth_features"]),
+                [bool(h) for h in data["truth_safe"]],
                 list(meta["rows"]),
                 float(meta["wall_time"]),
             )
@@ -237,15 +275,37 @@ def feature_scaling(
     return mean, std
 
 
+def truth_sample(
+    ft: FamilyTerrain, features: NDArray, n: int, rng: np.random.Generator
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Features of up to ``n`` safe and ``n`` hole cells of a training map, and which are safe.
+
+    The cells are those the accuracy measure judges (:func:`~.accuracy.judged_cells`); the
+    features ``[m, n_features]`` are the value's (standardised) ones.
+    """
+    valid = np.isfinite(features).all(axis=2)
+    picks, safe = [], []
+    for mask, is_safe in zip(judged_cells(ft, valid), (True, False)):
+        cells = np.argwhere(mask)
+        cells = cells[rng.permutation(len(cells))[:n]]
+        picks.append(np.asarray(features[cells[:, 0], cells[:, 1]], dtype=np.float64))
+        safe += [is_safe] * len(cells)
+    return np.concatenate(picks), np.asarray(safe, dtype=bool)
+
+
 def _episode(
     world: _World, config: LearnerConfig, state: LearnerState, index: int
-) -> tuple[Episode, dict[str, Any]]:
+) -> tuple[Episode, dict[str, Any], tuple[NDArray[np.float64], NDArray[np.bool_]]]:
     rng = np.random.default_rng([config.seed, index])
     family = config.families[int(rng.integers(len(config.families)))]
     terrain_seed = int(rng.integers(2**31))
-    terrain = training_terrain(family, terrain_seed, config.resolution).heightmap
+    ft = training_terrain(family, terrain_seed, config.resolution)
+    terrain = ft.heightmap
     mean, std = world.scaling
     features = (cell_features(terrain, world.spec) - mean) / std
+    truth = truth_sample(
+        ft, features, config.truth_cells, np.random.default_rng([config.seed, index, 1])
+    )
     u = np.nan_to_num(features) @ state.value.theta
     cost = expit(-(state.scale * u + state.offset))
     env = world.sim.make_env(world.robot, terrain)
@@ -253,7 +313,7 @@ def _episode(
         terrain, features, cost, state.value, env, world.geom, world.gait,
         config.rewards, config.episode, rng,
     )  # fmt: skip
-    return episode, {"family": family, "terrain_seed": terrain_seed}
+    return episode, {"family": family, "terrain_seed": terrain_seed}, truth
 
 
 def _row(index: int, info: dict[str, Any], record: EpisodeRecord, config: LearnerConfig) -> dict:
@@ -275,7 +335,7 @@ def _row(index: int, info: dict[str, Any], record: EpisodeRecord, config: Learne
 def run_batch(world: _World, config: LearnerConfig, state: LearnerState, indices: range) -> None:
     """Run the episodes ``indices`` in lockstep and learn from them, in order."""
     made = [_episode(world, config, state, i) for i in indices]
-    episodes = [e for e, _ in made]
+    episodes = [e for e, _, _ in made]
     while True:
         active = [(e, c) for e in episodes if (c := e.command()) is not None]
         if not active:
@@ -283,8 +343,10 @@ def run_batch(world: _World, config: LearnerConfig, state: LearnerState, indices
         outcomes = world.sim.step_many([e.env for e, _ in active], [c for _, c in active])
         for (episode, _), outcome in zip(active, outcomes):
             episode.record(outcome)
-    for index, (episode, info) in zip(indices, made):
+    for index, (episode, info, (truth_features, truth_safe)) in zip(indices, made):
         update(state, config, episode.record_)
+        state.truth_features.extend(truth_features)
+        state.truth_safe.extend(bool(t) for t in truth_safe)
         state.rows.append(_row(index, info, episode.record_, config))
     rates = success_rates([r["success"] for r in state.rows])
     for row, rate in zip(state.rows, rates):
@@ -344,6 +406,7 @@ def write_outputs(
 ) -> Path:
     """Write ``model.json``, ``curve.csv`` and ``curve.png`` of a finished run."""
     held = np.asarray(state.foot_held, dtype=float)
+    scale, offset = final_calibration(config, state)
     info = {
         "trained_by": "hexopt learn rl",
         "variant": config.variant,
@@ -353,15 +416,20 @@ def write_outputs(
         "robot": config.robot,
         "w_goal": state.value.w_goal,
         "value_bias": state.value.bias,
-        "calibration": {"scale": state.scale, "offset": state.offset},
+        "calibration": {
+            "data": config.calibration,
+            "scale": scale,
+            "offset": offset,
+            "held_scale": state.scale,
+            "held_offset": state.offset,
+            "truth_cells": len(state.truth_safe),
+        },
         "feet_landed": int(held.size),
         "feet_held_fraction": float(held.mean()) if held.size else None,
         "success_rate_last_10": state.rows[-1]["success_rate"] if state.rows else None,
         "wall_time_s": round(state.wall_time, 1),
     }
-    model = extract_model(
-        state.value, spec, scaling, state.scale, state.offset, f"rl-{config.variant}", info
-    )
+    model = extract_model(state.value, spec, scaling, scale, offset, f"rl-{config.variant}", info)
     path = save_model(model, folder / "model.json")
     write_curve_csv(state.rows, folder / "curve.csv")
     title = f"hexopt learn rl --variant {config.variant}: {state.done} episodes"

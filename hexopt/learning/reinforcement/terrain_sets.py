@@ -10,10 +10,18 @@ Every terrain is a procedural family of :mod:`hexopt.terrain.families` (its rang
 - **held-out** (:func:`held_out_terrain`): seeds from :data:`HELD_OUT_SEED` — only ever
   measured, never used to choose anything.
 
-Tuning and held-out maps of ``stones`` and ``trench`` are drawn in issue 12's target ranges
-(:data:`TARGET_SIZES`: stones of side ≥ 9 cm, trenches ≤ 12 cm wide; the other parameters
-over the family's range); the other families over their whole range. Both tuning and
-held-out seeds lie above every training seed, so no map is in two sets.
+Tuning and held-out maps come in two kinds (:data:`KINDS`):
+
+- ``"target"`` — issue 12's target, as issue 10's benchmark defines it (``hexopt bench
+  terrains``' done-when levels): stones of side U(0.09, 0.16) m with 20 % missing, 3.5 cm
+  gaps, 18 cm drops; trenches U(0.04, 0.12) m wide; other parameters over the family's range;
+- ``"family"`` — the same sizes, every other parameter over the family's whole range
+  (stones: up to 40 % missing, 2–6 cm gaps, 10–25 cm drops). A floor where stones are missing
+  is wider than any foothold patch: the middle of it looks like flat ground to every patch
+  cost (the oracle's too), so no patch cost rejects all of its hole cells.
+
+Other families are drawn over their whole range in both kinds. Tuning and held-out seeds lie
+above every training seed, so no map is in two sets.
 """
 
 from __future__ import annotations
@@ -27,10 +35,16 @@ from hexopt.terrain.families import FAMILIES, FamilyTerrain, make_family
 TUNING_SEED = 2**31 + 100_000
 #: First seed of the held-out maps.
 HELD_OUT_SEED = 2**31 + 900_000
-#: Issue 12's target ranges of the tuning and held-out maps: family → (parameter, low, high).
+#: Kinds of tuning and held-out maps (module doc).
+KINDS = ("target", "family")
+#: Sizes drawn in both kinds: family → (parameter, low, high) [m].
 TARGET_SIZES: dict[str, tuple[str, float, float]] = {
     "stones": ("stone_size", 0.09, 0.16),
     "trench": ("gap_width", 0.04, 0.12),
+}
+#: Parameters pinned in the ``"target"`` kind (``hexopt bench terrains``' done-when levels).
+TARGET_PINNED: dict[str, dict[str, float]] = {
+    "stones": {"missing": 0.2, "gap": 0.035, "depth": 0.18},
 }
 
 
@@ -62,20 +76,36 @@ def training_terrain(family: str, seed: int, resolution: float = 0.01) -> Family
     return make_family(family, int(seed), resolution=resolution)
 
 
-def _target_terrain(family: str, seed: int, resolution: float) -> FamilyTerrain:
+def _target_terrain(family: str, seed: int, resolution: float, kind: str) -> FamilyTerrain:
     check_families([family])
-    pinned = {}
+    if kind not in KINDS:
+        raise ConfigError("kind", kind, f"must be one of {', '.join(KINDS)}")
+    pinned = dict(TARGET_PINNED.get(family, {})) if kind == "target" else {}
     if family in TARGET_SIZES:
         name, low, high = TARGET_SIZES[family]
         pinned[name] = float(np.random.default_rng([seed, 12]).uniform(low, high))
     return make_family(family, int(seed), resolution=resolution, **pinned)
 
 
-def tuning_terrain(family: str, k: int, resolution: float = 0.01) -> FamilyTerrain:
-    """The ``k``-th tuning map of ``family`` (target ranges for stones and trenches)."""
-    return _target_terrain(family, TUNING_SEED + int(k), resolution)
+def tuning_terrain(
+    family: str, k: int, resolution: float = 0.01, kind: str = "target"
+) -> FamilyTerrain:
+    """The ``k``-th tuning map of ``family`` of ``kind`` (module doc).
+
+    Raises:
+        ConfigError: unknown family or kind.
+
+    """
+    return _target_terrain(family, TUNING_SEED + int(k), resolution, kind)
 
 
-def held_out_terrain(family: str, k: int, resolution: float = 0.01) -> FamilyTerrain:
-    """The ``k``-th held-out map of ``family`` (target ranges for stones and trenches)."""
-    return _target_terrain(family, HELD_OUT_SEED + int(k), resolution)
+def held_out_terrain(
+    family: str, k: int, resolution: float = 0.01, kind: str = "target"
+) -> FamilyTerrain:
+    """The ``k``-th held-out map of ``family`` of ``kind`` (module doc).
+
+    Raises:
+        ConfigError: unknown family or kind.
+
+    """
+    return _target_terrain(family, HELD_OUT_SEED + int(k), resolution, kind)
