@@ -109,9 +109,10 @@ def _cost_maps(terrain: HeightMap, models: dict[str, Any]) -> dict[str, tuple[ND
 
 
 def _rl_info(rl_model: str | Path) -> dict[str, Any]:
-    from hexopt.learning.model_io import load_model
+    from hexopt.learning.model_io import SHIPPED_MODELS, load_model
 
-    info = dict(load_model(rl_model).info)
+    path = SHIPPED_MODELS.get(str(rl_model), rl_model)
+    info = dict(load_model(path).info)
     if ABSENT_FAMILY in info.get("families", []):
         raise ConfigError(
             "rl", str(rl_model), f"the RL model trained on {ABSENT_FAMILY!r}, the held-out family"
@@ -170,7 +171,7 @@ def run_rl_experiment(
     scored: list[dict[str, Any]] = []
     jobs = [(f, "target", k) for f in FAMILIES for k in range(seeds)]
     jobs += [(family, kind, k) for family, kind in ACCURACY_SETS.values()
-             for k in range(accuracy_seeds) if (family, "target", k) not in jobs]  # fmt: skip
+             for k in range(accuracy_seeds) if (family, kind, k) not in jobs]  # fmt: skip
     sets = {v: name for name, v in ACCURACY_SETS.items()}
     for family, kind, k in progress_bar(jobs, desc="experiments rl", disable=not progress):
         ft = draw(family, k, kind=kind)

@@ -9,10 +9,10 @@ returns (:mod:`.returns`: goal-directed sums, or discounted wander sums) update 
 gradient descent (:meth:`~.value_function.LinearValue.fitted`), in episode order, and the
 terrain value is re-scaled to a cost (:mod:`.extraction`) for the next batch's search.
 
-After each batch the state is written to ``DIR/checkpoint.npz`` (weights, calibration, the
-landed-feet data, the curve); a run started again with the same ``--out`` and settings
-continues from it. At the end: ``DIR/model.json`` (the extracted cost, an L1-LR model file),
-``DIR/curve.csv`` and ``DIR/curve.png``.
+After each batch the state is written to ``DIR/checkpoint.npz`` (:mod:`.checkpoint`); a run
+started again with the same ``--out`` and settings continues from it. At the end:
+``DIR/model.json`` (the extracted cost, an L1-LR model file, scaled by
+:func:`final_calibration`), ``DIR/curve.csv`` and ``DIR/curve.png``.
 """
 
 from __future__ import annotations
@@ -29,12 +29,18 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.special import expit
 
-from hexopt.errors import ConfigError, InputFileError
-from hexopt.io.atomic import ensure_output_dir, write_npz_atomic
+from hexopt.errors import ConfigError
+from hexopt.io.atomic import ensure_output_dir
 from hexopt.learning.model import FeatureSpec
 from hexopt.learning.model_io import save_model
 from hexopt.learning.reinforcement.accuracy import judged_cells
 from hexopt.learning.reinforcement.cell_features import cell_features, feature_count
+from hexopt.learning.reinforcement.checkpoint import (
+    CHECKPOINT,
+    LearnerState,
+    load_checkpoint,
+    save_checkpoint,
+)
 from hexopt.learning.reinforcement.curve import plot_curve, success_rates, write_curve_csv
 from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, EpisodeRecord
 from hexopt.learning.reinforcement.extraction import calibrate, calibrate_truth, extract_model
@@ -44,7 +50,6 @@ from hexopt.learning.reinforcement.terrain_sets import check_families, training_
 from hexopt.learning.reinforcement.value_function import LinearValue
 from hexopt.terrain.families import FamilyTerrain
 
-CHECKPOINT = "checkpoint.npz"
 CALIBRATIONS = ("truth", "held")
 #: Features of the value: the default L1-LR model's robust template features (the seed's 115
 #: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
@@ -134,26 +139,6 @@ class LearnerConfig:
         return json.loads(json.dumps(data))
 
 
-@dataclass
-class LearnerState:
-    """Everything a run has learned so far (what the checkpoint holds)."""
-
-    value: LinearValue
-    scale: float = 0.0
-    offset: float = 0.0
-    foot_features: list[NDArray[np.float64]] = field(default_factory=list)
-    foot_held: list[bool] = field(default_factory=list)
-    truth_features: list[NDArray[np.float64]] = field(default_factory=list)
-    truth_safe: list[bool] = field(default_factory=list)
-    rows: list[dict[str, Any]] = field(default_factory=list)
-    wall_time: float = 0.0
-
-    @property
-    def done(self) -> int:
-        """Episodes done."""
-        return len(self.rows)
-
-
 def _returns(config: LearnerConfig, rewards: list[float]) -> NDArray[np.float64]:
     if config.variant == "goal":
         return goal_returns(rewards)
@@ -185,53 +170,6 @@ def final_calibration(config: LearnerConfig, state: LearnerState) -> tuple[float
     if config.calibration == "truth" and safe.any() and not safe.all():
         return calibrate_truth(state.value.terrain_value(np.stack(state.truth_features)), safe)
     return state.scale, state.offset
-
-
-def _save_checkpoint(path: Path, config: LearnerConfig, state: LearnerState) -> None:
-    n = state.value.n_features
-    feats = np.stack(state.foot_features) if state.foot_features else np.zeros((0, n))
-    write_npz_atomic(
-        path,
-        weights=state.value.weights,
-        calibration=np.array([state.scale, state.offset]),
-        foot_features=feats,
-        foot_held=np.asarray(state.foot_held, dtype=bool),
-        truth_features=np.stack(state.truth_features) if state.truth_features else np.zeros((0, n)),
-        truth_safe=np.asarray(state.truth_safe, dtype=bool),
-        meta=np.array(
-            json.dumps({"config": config.key(), "rows": state.rows, "wall_time": state.wall_time})
-        ),  # fmt: skip
-    )
-
-
-def _load_checkpoint(path: Path, config: LearnerConfig) -> LearnerState | None:
-    if not path.is_file():
-        return None
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            meta = json.loads(str(data["meta"]))
-            state = LearnerState(
-                LinearValue(data["weights"]),
-                float(data["calibration"][0]),
-                float(data["calibration"][1]),
-                list(data["foot_features"]),
-                [bool(h) for h in data["foot_held"]],
-                list(data["truth_features"]),
-                [bool(h) for h in data["truth_safe"]],
-                list(meta["rows"]),
-                float(meta["wall_time"]),
-            )
-    except (KeyError, ValueError, OSError) as exc:
-        raise InputFileError(path, f"not a hexopt RL checkpoint: {exc}") from exc
-    if meta["config"] != config.key():
-        raise InputFileError(
-            path,
-            "the checkpoint was written by a run with other settings",
-            hint="use the same settings to continue it, or another --out",
-        )
-    if state.done > config.episodes:
-        raise InputFileError(path, f"the checkpoint already has {state.done} episodes")
-    return state
 
 
 class _World:
@@ -372,7 +310,7 @@ def learn(
     folder = ensure_output_dir(out)
     checkpoint = folder / CHECKPOINT
     world = _World(config)
-    state = _load_checkpoint(checkpoint, config) or LearnerState(
+    state = load_checkpoint(checkpoint, config.key(), config.episodes) or LearnerState(
         LinearValue.zeros(feature_count(world.spec))
     )
     bar = progress_bar(
@@ -386,7 +324,7 @@ def learn(
             indices = range(start, min(config.episodes, start + config.parallel))
             run_batch(world, config, state, indices)
             state.wall_time += time.perf_counter() - t0
-            _save_checkpoint(checkpoint, config, state)
+            save_checkpoint(checkpoint, config.key(), state)
             bar.update(len(indices))
             bar.set_postfix_str(f"success {state.rows[-1]['success_rate']:.0%}")
             if on_batch is not None:
