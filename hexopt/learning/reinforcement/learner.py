@@ -72,11 +72,12 @@ class LearnerConfig:
 
     Attributes:
         variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`).
-            Measured with seed 0 (AUC of the terrain value between safe and hole cells of
-            held-out stones and trenches; 1 = every hole valued below every safe cell): wander
-            1.0 after 12 and after 30 episodes; goal-directed 0.0 after 18 episodes (rough
-            ground lies between start and goal, so returns that grow towards the goal first
-            credit rough-ground features for coming late) and 0.90–0.99 after 26.
+            Measured with seed 0 on 12 held-out maps (tutorial 8): wander's terrain value
+            ranks stone holes below stone tops with AUC 0.87 after 20 episodes and 0.94 after
+            40 (trenches 1.00); goal-directed's ranks holes at or above safe cells after 20
+            and 40 episodes (its extracted cost is 0.5 everywhere): rough ground lies between
+            start and goal, so its undiscounted returns credit rough-ground states for the
+            goal bonus that follows them.
         episodes: Episodes in all.
         families: Terrain families drawn from (:mod:`hexopt.terrain.families`, training seeds:
             :mod:`.terrain_sets`).
