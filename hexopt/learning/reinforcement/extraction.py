@@ -23,10 +23,11 @@ everywhere.
 from the training episodes only:
 
 - ``"held"`` — whether the feet landed in the simulation held: the learner's own signal, and
-  what the search of the next episodes uses. Measured (seed 0, 30 wander episodes, tuning
-  maps): it puts the 0.5 line among the stone tops — 35 % of their safe cells accepted while
-  trenches reach 98 % / 100 %: few feet fail (1.3 % of 1716), and the balanced fit puts the
-  line where the value of the failed feet lies, above that of much of a stone top.
+  what the search of the next episodes uses. Measured (seed 0, 30 wander episodes, 8 tuning
+  maps of each family's whole range): it puts the 0.5 line among the stone tops — 35 % of
+  their safe cells accepted while trenches reach 98 % / 100 %: few feet fail (1.3 % of
+  1716), and the balanced fit puts the line where the value of the failed feet lies, above
+  that of much of a stone top.
 - ``"truth"`` (default for the written model) — the exact ``safe`` and ``hole`` cells
   (:mod:`hexopt.terrain.families`) of the maps the training episodes walked, sampled per map
   (:func:`calibrate_truth`): the slope ``a`` of the balanced fit of safe against hole, and the

@@ -55,9 +55,10 @@ CALIBRATIONS = ("truth", "held")
 #: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
 #: clipped at ±3 cm, h = 50 m⁻²). A floor wider than the patch looks like flat ground to any
 #: patch feature; the seed's 11 × 11 cm patch is narrower than a trench or a gap where stones
-#: are missing. Measured (a linear logistic fit on the exact truth of 4 + 4 tuning maps of stones
-#: ≥ 9 cm and trenches ≤ 12 cm, AUC on the other half): 11 × 11 templates at h = 1 m⁻² 0.896,
-#: these features 0.995 — the upper bound of what a cost linear in them can rank.
+#: are missing. Measured (a linear logistic fit on the exact truth of 4 + 4 tuning maps of
+#: stones ≥ 9 cm and trenches ≤ 12 cm, other parameters over the families' whole ranges, AUC
+#: on the other half): 11 × 11 templates at h = 1 m⁻² 0.896, these features 0.995 — the upper
+#: bound of what a cost linear in them can rank.
 DEFAULT_BANK, DEFAULT_H = "115", 50.0
 
 
