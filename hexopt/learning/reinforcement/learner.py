@@ -9,14 +9,15 @@ returns (:mod:`.returns`: goal-directed sums, or discounted wander sums) update 
 gradient descent (:meth:`~.value_function.LinearValue.fitted`), in episode order, and the
 terrain value is re-scaled to a cost (:mod:`.extraction`) for the next batch's search.
 
-After each batch the state is written to ``DIR/checkpoint.npz`` (weights, calibration, the
-landed-feet data, the curve); a run started again with the same ``--out`` and settings
-continues from it. At the end: ``DIR/model.json`` (the extracted cost, an L1-LR model file),
-``DIR/curve.csv`` and ``DIR/curve.png``.
+After each batch the state is written to ``DIR/checkpoint.npz`` (:mod:`.checkpoint`); a run
+started again with the same ``--out`` and settings continues from it. At the end:
+``DIR/model.json`` (the extracted cost, an L1-LR model file, scaled by
+:func:`final_calibration`), ``DIR/curve.csv`` and ``DIR/curve.png``.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import time
 from collections.abc import Callable
@@ -28,27 +29,42 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.special import expit
 
-from hexopt.errors import ConfigError, InputFileError
-from hexopt.io.atomic import ensure_output_dir, write_npz_atomic
+from hexopt.errors import ConfigError
+from hexopt.io.atomic import ensure_output_dir
 from hexopt.learning.model import FeatureSpec
 from hexopt.learning.model_io import save_model
+from hexopt.learning.reinforcement.accuracy import judged_cells
 from hexopt.learning.reinforcement.cell_features import cell_features, feature_count
+from hexopt.learning.reinforcement.checkpoint import (
+    CHECKPOINT,
+    LearnerState,
+    load_checkpoint,
+    save_checkpoint,
+)
 from hexopt.learning.reinforcement.curve import plot_curve, success_rates, write_curve_csv
 from hexopt.learning.reinforcement.episodes import Episode, EpisodeConfig, EpisodeRecord
-from hexopt.learning.reinforcement.extraction import calibrate, extract_model
+from hexopt.learning.reinforcement.extraction import calibrate, calibrate_truth, extract_model
 from hexopt.learning.reinforcement.returns import discounted_returns, goal_returns
 from hexopt.learning.reinforcement.rewards import RewardConfig
-from hexopt.learning.reinforcement.terrains import check_families, draw_terrain
+from hexopt.learning.reinforcement.terrain_sets import check_families, training_terrain
 from hexopt.learning.reinforcement.value_function import LinearValue
+from hexopt.terrain.families import FamilyTerrain
 
-CHECKPOINT = "checkpoint.npz"
-#: Bank and bandwidth of the value's template features: the seed's 115 templates with a wide
-#: kernel. At the seed's h = 50 m⁻² every feature of a patch crossing a 10–25 cm drop is
-#: exp(−50 · ~1 m²) ≈ 0, so a stone top of 9 cm and the floor beside it look alike; at
-#: h = 1 m⁻² they differ. Measured (logistic regression on exact truth of held-out stones
-#: 9–14 cm and trenches 4–12 cm): h = 50 accepts 35 % of safe stone cells, h = 3: 98.5 %,
-#: h = 1: 100 %, all rejecting 100 % of the stone holes and 97 % of the trench floors.
-DEFAULT_BANK, DEFAULT_H = "115", 1.0
+CALIBRATIONS = ("truth", "held")
+#: Features of the value: the default L1-LR model's robust template features (the seed's 115
+#: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
+#: clipped at ±3 cm, h = 50 m⁻²). A floor wider than the patch looks like flat ground to any
+#: patch feature; the seed's 11 × 11 cm patch is narrower than a trench or a gap where stones
+#: are missing. Measured (a linear logistic fit on the exact truth of 4 + 4 tuning maps of
+#: stones ≥ 9 cm and trenches ≤ 12 cm, other parameters over the families' whole ranges, AUC
+#: on the other half): 11 × 11 templates at h = 1 m⁻² 0.896, these features 0.995 — the upper
+#: bound of what a cost linear in them can rank.
+DEFAULT_BANK, DEFAULT_H = "115", 50.0
+
+
+def value_features(resolution: float) -> FeatureSpec:
+    """The feature spec of the value function (and of the extracted model) at ``resolution``."""
+    return FeatureSpec.robust(DEFAULT_BANK, DEFAULT_H, resolution)
 
 
 @dataclass(frozen=True)
@@ -57,13 +73,15 @@ class LearnerConfig:
 
     Attributes:
         variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`).
-            Measured with seed 0 (AUC of the terrain value between safe and hole cells of
-            held-out stones and trenches; 1 = every hole valued below every safe cell): wander
-            1.0 after 12 and after 30 episodes; goal-directed 0.0 after 18 episodes (rough
-            ground lies between start and goal, so returns that grow towards the goal first
-            credit rough-ground features for coming late) and 0.90–0.99 after 26.
+            Measured with seed 0 on 12 held-out maps (tutorial 8): wander's terrain value
+            ranks stone holes below stone tops with AUC 0.87 after 20 episodes and 0.94 after
+            40 (trenches 1.00); goal-directed's ranks holes at or above safe cells after 20
+            and 40 episodes (its extracted cost is 0.5 everywhere): rough ground lies between
+            start and goal, so its undiscounted returns credit rough-ground states for the
+            goal bonus that follows them.
         episodes: Episodes in all.
-        families: Terrain families drawn from (:mod:`.terrains`).
+        families: Terrain families drawn from (:mod:`hexopt.terrain.families`, training seeds:
+            :mod:`.terrain_sets`).
         seed: Seed of the whole run.
         parallel: Environments simulated together (one batch).
         learning_rate: Normalised gradient step ``α`` in (0, 2).
@@ -72,6 +90,11 @@ class LearnerConfig:
         resolution: Terrain resolution [m/cell].
         rewards: Reward terms (its ``variant`` is overridden by ``variant``).
         episode: Episode settings.
+        calibration: Data the written model's 0.5 line is fitted to (:mod:`.extraction`):
+            ``"truth"`` (default): the exact safe and hole cells of the training episodes' own
+            maps; ``"held"``: which simulated feet held (what the learning loop's search uses
+            either way).
+        truth_cells: Safe and hole cells (each) sampled per training map for ``"truth"``.
 
     """
 
@@ -86,12 +109,18 @@ class LearnerConfig:
     resolution: float = 0.01
     rewards: RewardConfig = field(default_factory=RewardConfig)
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+    calibration: str = "truth"
+    truth_cells: int = 300
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "families", check_families(tuple(self.families)))
+        if self.calibration not in CALIBRATIONS:
+            raise ConfigError(
+                "calibration", self.calibration, f"must be one of {', '.join(CALIBRATIONS)}"
+            )
         object.__setattr__(self, "rewards", RewardConfig(**{**asdict(self.rewards),
                                                             "variant": self.variant}))  # fmt: skip
-        for name in ("episodes", "parallel", "epochs"):
+        for name in ("episodes", "parallel", "epochs", "truth_cells"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ConfigError(name, value, "must be a positive integer")
@@ -101,28 +130,15 @@ class LearnerConfig:
             raise ConfigError("learning_rate", self.learning_rate, "must lie in (0, 2)")
 
     def key(self) -> dict[str, Any]:
-        """What a checkpoint must match to be continued (everything but ``episodes``)."""
+        """What a checkpoint must match to be continued.
+
+        Everything but ``episodes`` and ``calibration`` (which only changes how the written
+        model is scaled: a finished run can be written again with the other one).
+        """
         data = asdict(self)
         data.pop("episodes")
+        data.pop("calibration")
         return json.loads(json.dumps(data))
-
-
-@dataclass
-class LearnerState:
-    """Everything a run has learned so far (what the checkpoint holds)."""
-
-    value: LinearValue
-    scale: float = 0.0
-    offset: float = 0.0
-    foot_features: list[NDArray[np.float64]] = field(default_factory=list)
-    foot_held: list[bool] = field(default_factory=list)
-    rows: list[dict[str, Any]] = field(default_factory=list)
-    wall_time: float = 0.0
-
-    @property
-    def done(self) -> int:
-        """Episodes done."""
-        return len(self.rows)
 
 
 def _returns(config: LearnerConfig, rewards: list[float]) -> NDArray[np.float64]:
@@ -145,47 +161,17 @@ def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) ->
         state.scale, state.offset = calibrate(u, state.foot_held)
 
 
-def _save_checkpoint(path: Path, config: LearnerConfig, state: LearnerState) -> None:
-    n = state.value.n_features
-    feats = np.stack(state.foot_features) if state.foot_features else np.zeros((0, n))
-    write_npz_atomic(
-        path,
-        weights=state.value.weights,
-        calibration=np.array([state.scale, state.offset]),
-        foot_features=feats,
-        foot_held=np.asarray(state.foot_held, dtype=bool),
-        meta=np.array(
-            json.dumps({"config": config.key(), "rows": state.rows, "wall_time": state.wall_time})
-        ),  # fmt: skip
-    )
+def final_calibration(config: LearnerConfig, state: LearnerState) -> tuple[float, float]:
+    """``(scale, offset)`` of the written model: fitted to ``config.calibration``'s data.
 
-
-def _load_checkpoint(path: Path, config: LearnerConfig) -> LearnerState | None:
-    if not path.is_file():
-        return None
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            meta = json.loads(str(data["meta"]))
-            state = LearnerState(
-                LinearValue(data["weights"]),
-                float(data["calibration"][0]),
-                float(data["calibration"][1]),
-                list(data["foot_features"]),
-                [bool(h) for h in data["foot_held"]],
-                list(meta["rows"]),
-                float(meta["wall_time"]),
-            )
-    except (KeyError, ValueError, OSError) as exc:
-        raise InputFileError(path, f"not a hexopt RL checkpoint: {exc}") from exc
-    if meta["config"] != config.key():
-        raise InputFileError(
-            path,
-            "the checkpoint was written by a run with other settings",
-            hint="use the same settings to continue it, or another --out",
-        )
-    if state.done > config.episodes:
-        raise InputFileError(path, f"the checkpoint already has {state.done} episodes")
-    return state
+    ``"truth"`` is :func:`~.extraction.calibrate_truth` on the terrain values of the training
+    maps' sampled safe and hole cells; without both kinds (no training family with holes) it
+    falls back to the held-feet fit of the learning loop.
+    """
+    safe = np.asarray(state.truth_safe, dtype=bool)
+    if config.calibration == "truth" and safe.any() and not safe.all():
+        return calibrate_truth(state.value.terrain_value(np.stack(state.truth_features)), safe)
+    return state.scale, state.offset
 
 
 class _World:
@@ -202,10 +188,11 @@ class _World:
         self.geom = LegGeometry.from_robot(self.robot)
         self.gait = make_gait(GaitOptions(), self.robot.leg_names, self.robot.hip_positions)
         self.sim = StepSimulator(SteppingOptions(workers=config.parallel))
-        self.spec = FeatureSpec.templates(DEFAULT_BANK, DEFAULT_H, config.resolution)
+        self.spec = value_features(config.resolution)
         self.scaling = feature_scaling(self.spec, config.families, config.resolution)
 
 
+@functools.lru_cache(maxsize=8)
 def feature_scaling(
     spec: FeatureSpec, families: tuple[str, ...], resolution: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -214,25 +201,51 @@ def feature_scaling(
     One map of each training family (seed 0). The value function sees standardised features
     ``(φ − mean) / std``: the raw template features are strongly correlated and far from
     zero-mean, which makes plain gradient descent crawl; standardising keeps the value linear
-    in the features (the extracted model folds the scaling into its weights).
+    in the features (the extracted model folds the scaling into its weights). Cached per
+    process (the arrays are read-only).
     """
     blocks = []
     for family in families:
-        features = cell_features(draw_terrain(family, 0, resolution), spec)
+        features = cell_features(training_terrain(family, 0, resolution).heightmap, spec)
         blocks.append(features[np.isfinite(features).all(axis=2)].astype(np.float64))
     stacked = np.concatenate(blocks)
-    return stacked.mean(axis=0), np.maximum(stacked.std(axis=0), 1e-6)
+    mean, std = stacked.mean(axis=0), np.maximum(stacked.std(axis=0), 1e-6)
+    mean.setflags(write=False)
+    std.setflags(write=False)
+    return mean, std
+
+
+def truth_sample(
+    ft: FamilyTerrain, features: NDArray, n: int, rng: np.random.Generator
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Features of up to ``n`` safe and ``n`` hole cells of a training map, and which are safe.
+
+    The cells are those the accuracy measure judges (:func:`~.accuracy.judged_cells`); the
+    features ``[m, n_features]`` are the value's (standardised) ones.
+    """
+    valid = np.isfinite(features).all(axis=2)
+    picks, safe = [], []
+    for mask, is_safe in zip(judged_cells(ft, valid), (True, False)):
+        cells = np.argwhere(mask)
+        cells = cells[rng.permutation(len(cells))[:n]]
+        picks.append(np.asarray(features[cells[:, 0], cells[:, 1]], dtype=np.float64))
+        safe += [is_safe] * len(cells)
+    return np.concatenate(picks), np.asarray(safe, dtype=bool)
 
 
 def _episode(
     world: _World, config: LearnerConfig, state: LearnerState, index: int
-) -> tuple[Episode, dict[str, Any]]:
+) -> tuple[Episode, dict[str, Any], tuple[NDArray[np.float64], NDArray[np.bool_]]]:
     rng = np.random.default_rng([config.seed, index])
     family = config.families[int(rng.integers(len(config.families)))]
     terrain_seed = int(rng.integers(2**31))
-    terrain = draw_terrain(family, terrain_seed, config.resolution)
+    ft = training_terrain(family, terrain_seed, config.resolution)
+    terrain = ft.heightmap
     mean, std = world.scaling
     features = (cell_features(terrain, world.spec) - mean) / std
+    truth = truth_sample(
+        ft, features, config.truth_cells, np.random.default_rng([config.seed, index, 1])
+    )
     u = np.nan_to_num(features) @ state.value.theta
     cost = expit(-(state.scale * u + state.offset))
     env = world.sim.make_env(world.robot, terrain)
@@ -240,7 +253,7 @@ def _episode(
         terrain, features, cost, state.value, env, world.geom, world.gait,
         config.rewards, config.episode, rng,
     )  # fmt: skip
-    return episode, {"family": family, "terrain_seed": terrain_seed}
+    return episode, {"family": family, "terrain_seed": terrain_seed}, truth
 
 
 def _row(index: int, info: dict[str, Any], record: EpisodeRecord, config: LearnerConfig) -> dict:
@@ -262,7 +275,7 @@ def _row(index: int, info: dict[str, Any], record: EpisodeRecord, config: Learne
 def run_batch(world: _World, config: LearnerConfig, state: LearnerState, indices: range) -> None:
     """Run the episodes ``indices`` in lockstep and learn from them, in order."""
     made = [_episode(world, config, state, i) for i in indices]
-    episodes = [e for e, _ in made]
+    episodes = [e for e, _, _ in made]
     while True:
         active = [(e, c) for e in episodes if (c := e.command()) is not None]
         if not active:
@@ -270,8 +283,10 @@ def run_batch(world: _World, config: LearnerConfig, state: LearnerState, indices
         outcomes = world.sim.step_many([e.env for e, _ in active], [c for _, c in active])
         for (episode, _), outcome in zip(active, outcomes):
             episode.record(outcome)
-    for index, (episode, info) in zip(indices, made):
+    for index, (episode, info, (truth_features, truth_safe)) in zip(indices, made):
         update(state, config, episode.record_)
+        state.truth_features.extend(truth_features)
+        state.truth_safe.extend(bool(t) for t in truth_safe)
         state.rows.append(_row(index, info, episode.record_, config))
     rates = success_rates([r["success"] for r in state.rows])
     for row, rate in zip(state.rows, rates):
@@ -297,7 +312,7 @@ def learn(
     folder = ensure_output_dir(out)
     checkpoint = folder / CHECKPOINT
     world = _World(config)
-    state = _load_checkpoint(checkpoint, config) or LearnerState(
+    state = load_checkpoint(checkpoint, config.key(), config.episodes) or LearnerState(
         LinearValue.zeros(feature_count(world.spec))
     )
     bar = progress_bar(
@@ -311,7 +326,7 @@ def learn(
             indices = range(start, min(config.episodes, start + config.parallel))
             run_batch(world, config, state, indices)
             state.wall_time += time.perf_counter() - t0
-            _save_checkpoint(checkpoint, config, state)
+            save_checkpoint(checkpoint, config.key(), state)
             bar.update(len(indices))
             bar.set_postfix_str(f"success {state.rows[-1]['success_rate']:.0%}")
             if on_batch is not None:
@@ -331,6 +346,7 @@ def write_outputs(
 ) -> Path:
     """Write ``model.json``, ``curve.csv`` and ``curve.png`` of a finished run."""
     held = np.asarray(state.foot_held, dtype=float)
+    scale, offset = final_calibration(config, state)
     info = {
         "trained_by": "hexopt learn rl",
         "variant": config.variant,
@@ -340,15 +356,20 @@ def write_outputs(
         "robot": config.robot,
         "w_goal": state.value.w_goal,
         "value_bias": state.value.bias,
-        "calibration": {"scale": state.scale, "offset": state.offset},
+        "calibration": {
+            "data": config.calibration,
+            "scale": scale,
+            "offset": offset,
+            "held_scale": state.scale,
+            "held_offset": state.offset,
+            "truth_cells": len(state.truth_safe),
+        },
         "feet_landed": int(held.size),
         "feet_held_fraction": float(held.mean()) if held.size else None,
         "success_rate_last_10": state.rows[-1]["success_rate"] if state.rows else None,
         "wall_time_s": round(state.wall_time, 1),
     }
-    model = extract_model(
-        state.value, spec, scaling, state.scale, state.offset, f"rl-{config.variant}", info
-    )
+    model = extract_model(state.value, spec, scaling, scale, offset, f"rl-{config.variant}", info)
     path = save_model(model, folder / "model.json")
     write_curve_csv(state.rows, folder / "curve.csv")
     title = f"hexopt learn rl --variant {config.variant}: {state.done} episodes"
