@@ -5,7 +5,10 @@ solutions keep SQP from converging) or ``hpipm`` (structure-exploiting interior 
 OCS2 route: given the stage structure like fatrop, and a stage-wise Hessian; CasADi's HPIPM
 interface then accepts the Jacobian and Hessian blocks but wants a terminal stage without
 controls, where this transcription's last knot has accelerations and forces, so its set-up
-stops with "total.nnz() == nx_" failed). sqpmethod
+stops with "total.nnz() == nx_" failed: the interface lays HPIPM's variables out with
+``nu[N] = 0`` whatever ``nu`` says, leaving the last knot's ``[a, f]`` without a place;
+reordering the variables cannot help, since the last knot's dynamics rows use both its state
+and those). sqpmethod
 differentiates the NLP graph itself: its Hessian is the full symmetric one, where the structured
 ``hess_lag`` is an upper triangle.
 """
