@@ -1,8 +1,10 @@
 """Checks run INSIDE the peers environment (Crocoddyl needs pin 4.0); prints one JSON line.
 
 ``python tests/peer_checks.py derivatives`` — the rule integrator's derivatives vs central
-finite differences and its step vs the file's rule; ``python tests/peer_checks.py solve OUT`` —
-Box-FDDP on a one-step tripod walk on flat ground, trajectory written to ``OUT``.
+finite differences and its step vs the file's rule; ``... bounds`` — the constraint bounds the
+integrator holds vs the differential model's after a calc; ``python tests/peer_checks.py solve
+OUT [PEER]`` — Box-FDDP (or PEER) on a one-step tripod walk on flat ground, trajectory written
+to ``OUT``.
 """
 
 from __future__ import annotations
@@ -90,18 +92,59 @@ def derivatives() -> dict:
     return out
 
 
-def solve(path: str) -> dict:
+def bounds() -> dict:
+    """The hard model's constraint bounds as the integrator holds them, built fresh (no calc
+    yet), and as the differential model reports them after a calc, for every knot."""
+    from hexopt.comparison.peers.walk_model import WalkLimits, WalkModelBuilder
+    from hexopt.trajopt.guess import initial_guess
+    from hexopt.trajopt.schedule import knot_schedule
+
+    robot, terrain, plan = walk(2)
+    schedule = knot_schedule(plan, 6).in_leg_order(plan.leg_names, tuple(robot.leg_names))
+    guess = initial_guess(robot, schedule)
+    limits = WalkLimits(0.9, 1.0, 0.02, 0.25, np.asarray(robot.tau_max),
+                        np.asarray(robot.v_max), np.asarray(robot.q_lower),
+                        np.asarray(robot.q_upper))  # fmt: skip
+    problem = WalkModelBuilder(robot, terrain, schedule, guess, limits, "hard").shooting_problem()
+    held = [(np.array(m.g_lb), np.array(m.g_ub)) for m in problem.runningModels]
+    xs = [problem.x0.copy()] * (len(held) + 1)
+    problem.calc(xs, list(problem.quasiStatic(xs[:-1])))
+    after = [(np.array(m.differential.g_lb), np.array(m.differential.g_ub))
+             for m in problem.runningModels]  # fmt: skip
+    return {
+        "knots": len(held),
+        "max_difference": max(
+            float(np.abs(np.nan_to_num(a - b, posinf=0.0, neginf=0.0)).max())
+            for (la, ua), (lb, ub) in zip(held, after)
+            for a, b in ((la, lb), (ua, ub))
+        ),
+        "same_infinities": all(
+            np.array_equal(np.isinf(la), np.isinf(lb))
+            and np.array_equal(np.isinf(ua), np.isinf(ub))
+            for (la, ua), (lb, ub) in zip(held, after)
+        ),
+        "nan": any(np.isnan(a).any() for pair in held for a in pair),
+        "min_normal_force_rows": int(sum((la == 1.0).sum() for la, _ in held)),
+    }
+
+
+def solve(path: str, peer: str = "crocoddyl-boxfddp") -> dict:
     from hexopt.comparison.peers.solve import solve_with_peer
     from hexopt.io.trajectory_file import write_trajectory
     from hexopt.trajopt.options import TrajoptOptions
 
     robot, terrain, plan = walk(1)
-    result = solve_with_peer("crocoddyl-boxfddp", plan, terrain, robot, TrajoptOptions(), 300)
+    result = solve_with_peer(peer, plan, terrain, robot, TrajoptOptions(), 300)
     write_trajectory(path, result.trajectory)
     return {"converged": result.converged, "iterations": result.iterations,
-            "status": result.status}  # fmt: skip
+            "status": result.status, "stats": result.stats}  # fmt: skip
 
 
 if __name__ == "__main__":
-    facts = derivatives() if sys.argv[1] == "derivatives" else solve(sys.argv[2])
+    if sys.argv[1] == "derivatives":
+        facts = derivatives()
+    elif sys.argv[1] == "bounds":
+        facts = bounds()
+    else:
+        facts = solve(*sys.argv[2:])
     print(json.dumps(facts))

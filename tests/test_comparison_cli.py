@@ -25,6 +25,7 @@ def test_list_prints_every_configuration_and_why_one_is_unavailable(capsys, tmp_
         (["--solvers", "ipopt-amd,bogus"], "bogus"),
         (["--repeats", "0"], "--repeats"),
         (["--timeout", "-1"], "--timeout"),
+        (["--cpu-limit", "0"], "--cpu-limit"),
         (["--problems", "no_such_problem"], "no_such_problem"),
     ],
 )

@@ -19,9 +19,19 @@ def test_default_list_is_the_documented_default_and_includes_a_peer():
     chosen = select_configurations(None)
     assert tuple(c.name for c in chosen) == DEFAULT_CONFIGURATIONS
     assert any(c.kind == "peer" for c in chosen)
-    assert {"ipopt-amd", "fatrop", "sqpmethod-qpoases", "sqpmethod-osqp"} <= set(
+    assert {"ipopt-amd", "ipopt-auto", "fatrop", "sqpmethod-qpoases", "mim-csqp"} <= set(
         DEFAULT_CONFIGURATIONS
     )
+
+
+def test_configurations_known_not_to_converge_carry_a_cpu_limit_of_their_own():
+    """fatrop, sqpmethod/qpOASES and CSQP are capped; IPOPT (exact Hessian) and Box-FDDP are
+    limited only by the sweep."""
+    known = all_configurations()
+    for name in ("fatrop", "sqpmethod-qpoases", "mim-csqp"):
+        assert known[name].cpu_limit_s is not None and known[name].cpu_limit_s > 0
+    for name in ("ipopt-amd", "ipopt-auto", "crocoddyl-boxfddp"):
+        assert known[name].cpu_limit_s is None
 
 
 def test_unknown_name_is_one_clear_error_listing_the_known_ones():

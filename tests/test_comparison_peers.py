@@ -40,6 +40,16 @@ def test_rule_integrator_follows_the_file_rule_with_exact_derivatives():
             assert errors[name] < 1e-4, (flavour, name, errors)
 
 
+def test_the_hard_models_constraint_bounds_are_set_before_any_calc():
+    """The bounds a fresh hard model hands CSQP are those Crocoddyl's constraint manager has after
+    a calc (it fills them only in calc: read earlier, they were uninitialised memory), with no
+    NaN, on every knot; the friction rows carry the minimum normal force."""
+    facts = run_in_peers("bounds")
+    assert facts["knots"] > 5 and not facts["nan"], facts
+    assert facts["max_difference"] == 0.0 and facts["same_infinities"], facts
+    assert facts["min_normal_force_rows"] > 0, facts
+
+
 @pytest.mark.slow
 def test_box_fddp_walk_converges_and_passes_the_verifier(tmp_path):
     """Box-FDDP on a one-step tripod walk converges and its file passes every check."""

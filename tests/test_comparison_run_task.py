@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 
 import pytest
 from comparison_problems import short_flat_problem
@@ -13,9 +14,13 @@ from hexopt.comparison.configurations import SolverConfiguration, all_configurat
 from hexopt.comparison.run_task import SolverTask, run_task
 
 
-def task(path, name: str, timeout_s: float = 300.0, repeat: int = 0) -> SolverTask:
+def task(
+    path, name: str, timeout_s: float = 300.0, repeat: int = 0, cpu_limit_s: float = 600.0
+) -> SolverTask:
     config = all_configurations()[name]
-    return SolverTask(path.stem, str(path), path.read_text(), config, repeat, timeout_s)
+    return SolverTask(
+        path.stem, str(path), path.read_text(), config, repeat, timeout_s, cpu_limit_s
+    )
 
 
 def test_a_run_over_its_wall_time_is_killed_and_recorded_as_timeout(tmp_path):
@@ -26,6 +31,27 @@ def test_a_run_over_its_wall_time_is_killed_and_recorded_as_timeout(tmp_path):
     assert time.perf_counter() - started < 30.0
     assert outcome.record.status == "timeout" and "2 s" in outcome.record.note
     assert not outcome.record.verified and outcome.trajectory is None
+
+
+def test_a_run_over_its_cpu_time_is_stopped_and_says_how_far_it_got(tmp_path):
+    """A configuration's own 2 s CPU limit for build + solve stops IPOPT on the short walk
+    (about 5 s of CPU on an idle machine): status cpu_limit, the CPU time used, the stage it was
+    in and the plan it was solving are recorded; no trajectory."""
+    path = short_flat_problem(tmp_path)
+    limited = replace(all_configurations()["ipopt-amd"], cpu_limit_s=2.0)
+    outcome = run_task(SolverTask(path.stem, str(path), path.read_text(), limited, 0, 300.0))
+    r = outcome.record
+    assert r.status == "cpu_limit" and "CPU-time limit of 2 s for build + solve" in r.note, r
+    assert r.cpu_s >= 1.5 and r.plan_id and "while " in r.note
+    assert not r.verified and outcome.trajectory is None
+
+
+def test_the_sweep_cpu_limit_covers_the_whole_solver_process(tmp_path):
+    """A 1 s CPU limit on the whole process stops it before or while it plans or builds."""
+    path = short_flat_problem(tmp_path)
+    r = run_task(task(path, "ipopt-amd", cpu_limit_s=1.0)).record
+    assert r.status == "cpu_limit" and "the CPU-time limit of 1 s" in r.note, r
+    assert 0.5 <= r.cpu_s < 10.0  # rusage's user + system time lags the kernel's limit check
 
 
 def test_a_configuration_hexopt_cannot_run_is_recorded_with_its_reason(tmp_path):
@@ -73,5 +99,6 @@ def test_an_ipopt_run_converges_and_its_written_file_verifies(tmp_path):
         and r.solve_s > 0
         and r.function_s + r.solver_s == pytest.approx(r.solve_s, rel=1e-6)
     )
+    assert 0.0 < r.solve_cpu_s < r.cpu_s  # the solve is part of the process's CPU time
     assert r.plan_id and r.trajectory.endswith("__r0.npz")
     assert outcome.trajectory[:2] == b"PK"  # an .npz (zip) file

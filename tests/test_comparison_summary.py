@@ -12,15 +12,16 @@ from hexopt.comparison.sweep import SweepOptions
 
 def rec(solver, verified, plan_id="p1", status="converged", note=""):
     return RunRecord("flat", solver, 0, status, converged=verified, verified=verified,
-                     solve_s=2.0, iterations=5, plan_id=plan_id, note=note)  # fmt: skip
+                     solve_cpu_s=2.0, solve_s=5.0, iterations=5, plan_id=plan_id,
+                     note=note)  # fmt: skip
 
 
 def test_counts_count_only_verified_runs_as_solved():
     """A converged-but-unverified run is counted as converged, not as a solved problem."""
     records = [rec("a", True), RunRecord("flat", "b", 0, "converged", converged=True)]
     table = counts_table(records)
-    assert "| a | 1 | 1 | 1 | 1 / 1 | 2.00 |" in table
-    assert "| b | 1 | 1 | 0 | 0 / 1 |  |" in table
+    assert "| a | 1 | 1 | 1 | 1 / 1 | 2.00 | 0 |" in table
+    assert "| b | 1 | 1 | 0 | 0 / 1 |  | 0 |" in table
 
 
 def test_different_plans_within_a_problem_are_flagged():

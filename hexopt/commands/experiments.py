@@ -13,9 +13,9 @@
   patches labelled by the oracle; ``.json`` for L1-LR, ``.joblib`` for forests; use it with
   ``hexopt costmap TERRAIN --model FILE``.
 - ``hexopt experiments solvers [--problems FILES|GLOB] [--solvers LIST] [--repeats N]
-  [--scheduler ADDRESS] [--timeout S] --out DIR``: every problem × solver configuration on Dask
-  (:mod:`hexopt.comparison`): ``results.csv`` (resumable), ``runs/``, ``profiles.png``,
-  ``summary.md``.
+  [--scheduler ADDRESS] [--cpu-limit S] [--timeout S] --out DIR``: every problem × solver
+  configuration on Dask (:mod:`hexopt.comparison`): ``results.csv`` (resumable), ``runs/``,
+  ``profiles.png``, ``summary.md``.
 """
 
 from __future__ import annotations
@@ -208,8 +208,13 @@ def _register_solvers(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     solvers.add_argument("--workers", type=int, default=2, help="local cluster workers [2]")
     solvers.add_argument(
-        "--timeout", type=float, default=600.0, metavar="S", help="wall-time limit of a run [600]"
-    )
+        "--cpu-limit", type=float, default=600.0, metavar="S",
+        help="CPU-time limit of a run (fair on a shared machine) [600]",
+    )  # fmt: skip
+    solvers.add_argument(
+        "--timeout", type=float, default=3600.0, metavar="S",
+        help="wall-time limit of a run (a backstop) [3600]",
+    )  # fmt: skip
     solvers.add_argument("--out", type=Path, required=True, help="output folder")
     solvers.add_argument("--no-progress", action="store_true", help="no progress bar")
     solvers.set_defaults(func=run_solvers)
@@ -231,6 +236,7 @@ def run_solvers(args: argparse.Namespace) -> int:
         configurations=select_configurations(args.solvers),
         out=args.out,
         repeats=args.repeats,
+        cpu_limit_s=args.cpu_limit,
         timeout_s=args.timeout,
         scheduler=args.scheduler,
         n_workers=args.workers,

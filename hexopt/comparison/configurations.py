@@ -2,9 +2,11 @@
 
 A configuration is either a CasADi back-end of :mod:`hexopt.trajopt` (overrides applied to the
 problem's own ``[trajopt]`` options) or a peer outside CasADi
-(:mod:`hexopt.comparison.peers`). Configurations that this installation cannot run are kept
-and say why (:attr:`SolverConfiguration.unavailable`): a sweep records them as runs with
-status ``unavailable``, never drops them silently.
+(:mod:`hexopt.comparison.peers`). A configuration known not to converge on the shipped
+problems carries an iteration cap and a CPU-time limit of its own (:attr:`cpu_limit_s`), so a
+sweep records the status it reaches without spending the full budget on it. Configurations
+that this installation cannot run are kept and say why (:attr:`SolverConfiguration.unavailable`):
+a sweep records them as runs with status ``unavailable``, never drops them silently.
 """
 
 from __future__ import annotations
@@ -24,11 +26,14 @@ class SolverConfiguration:
     Attributes:
         name: Name used on the command line and in the results (``ipopt-amd``, ...).
         kind: ``"casadi"`` (a :class:`hexopt.trajopt.TrajoptOptions` back-end) or ``"peer"``.
-        overrides: For ``casadi``: :class:`TrajoptOptions` fields set on top of the problem's.
-            For ``peer``: ``{"peer": name}`` (a key of
-            :data:`hexopt.comparison.peers.solve.PEER_SOLVERS`).
+        overrides: :class:`TrajoptOptions` fields set on top of the problem's (a peer reads
+            ``max_iter`` and the limits); a ``peer`` also names its solver: ``{"peer": name}``
+            (a key of :data:`hexopt.comparison.peers.solve.PEER_SOLVERS`).
         description: One line for the summary.
         unavailable: Why this installation cannot run it (empty when it can).
+        cpu_limit_s: CPU-time limit of this configuration's build + solve [s] (after the
+            footstep plan), for configurations known not to converge; ``None``: only the
+            sweep's limit on the whole run.
     """
 
     name: str
@@ -36,6 +41,7 @@ class SolverConfiguration:
     overrides: dict[str, Any] = field(default_factory=dict)
     description: str = ""
     unavailable: str = ""
+    cpu_limit_s: float | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -44,6 +50,8 @@ class SolverConfiguration:
             raise ConfigError("name", self.name, "must be a non-empty name without commas")
         if self.kind == "peer" and "peer" not in self.overrides:
             raise ConfigError("overrides", self.overrides, "a peer configuration names its peer")
+        if self.cpu_limit_s is not None and not self.cpu_limit_s > 0:
+            raise ConfigError("cpu_limit_s", self.cpu_limit_s, "must be a positive time [s]")
 
     def trajopt_options(self, base: Any) -> Any:
         """The problem's options ``base`` with this configuration's overrides.
@@ -53,13 +61,14 @@ class SolverConfiguration:
         """
         from dataclasses import replace
 
-        if self.kind != "casadi":
-            return replace(base, diagnose=False)
-        return replace(base, **self.overrides, diagnose=False)
+        overrides = {k: v for k, v in self.overrides.items() if k != "peer"}
+        return replace(base, **overrides, diagnose=False)
 
 
-def _casadi(name: str, description: str, **overrides: Any) -> SolverConfiguration:
-    return SolverConfiguration(name, "casadi", overrides, description)
+def _casadi(
+    name: str, description: str, cpu_limit_s: float | None = None, **overrides: Any
+) -> SolverConfiguration:
+    return SolverConfiguration(name, "casadi", overrides, description, cpu_limit_s=cpu_limit_s)
 
 
 def _hpipm() -> SolverConfiguration:
@@ -89,18 +98,32 @@ def all_configurations() -> dict[str, SolverConfiguration]:
         _casadi("ipopt-qamd", "IPOPT + MUMPS, QAMD ordering", linear_solver_ordering="qamd"),
         _casadi("ipopt-amf", "IPOPT + MUMPS, AMF ordering", linear_solver_ordering="amf"),
         _casadi("ipopt-pord", "IPOPT + MUMPS, PORD ordering", linear_solver_ordering="pord"),
-        _casadi("fatrop", "fatrop (structure-exploiting interior point)", solver="fatrop"),
+        _casadi("ipopt-gauss-newton", "IPOPT + MUMPS (AMD), Gauss-Newton Hessian of the costs",
+                hessian="gauss_newton"),
+        # 300 iterations (its limit) without converging on a 15 cm walk: capped
+        _casadi("ipopt-lbfgs", "IPOPT + MUMPS (AMD), limited-memory (L-BFGS) Hessian",
+                hessian="limited_memory", cpu_limit_s=60.0),
+        # 300 iterations without converging on a 15 cm walk (17 s of CPU): capped
+        _casadi("fatrop", "fatrop (structure-exploiting interior point)", solver="fatrop",
+                cpu_limit_s=45.0),
+        # not one SQP iteration done in 90 s of CPU on a 15 cm walk: capped
         _casadi("sqpmethod-qpoases", "SQP, qpOASES QPs (active set)", solver="sqpmethod",
-                qp_solver="qpoases"),
-        _casadi("sqpmethod-osqp", "SQP, OSQP QPs (ADMM)", solver="sqpmethod", qp_solver="osqp"),
+                qp_solver="qpoases", cpu_limit_s=30.0),
+        _casadi("sqpmethod-osqp", "SQP, OSQP QPs (ADMM)", solver="sqpmethod", qp_solver="osqp",
+                cpu_limit_s=60.0),
         _hpipm(),
     ]  # fmt: skip
     descriptions = {
         "crocoddyl-boxfddp": "Crocoddyl Box-FDDP, limits as barrier costs (outside CasADi)",
         "mim-csqp": "mim-solvers CSQP, limits as constraints (outside CasADi)",
     }
+    # CSQP: an SQP iteration costs ~2 s of CPU on a 15 cm walk (1000 ADMM iterations per QP)
+    limits = {"mim-csqp": 60.0}
     for peer in PEER_SOLVERS:
-        found.append(SolverConfiguration(peer, "peer", {"peer": peer}, descriptions[peer]))
+        found.append(
+            SolverConfiguration(peer, "peer", {"peer": peer}, descriptions[peer],
+                                cpu_limit_s=limits.get(peer))
+        )  # fmt: skip
     return {c.name: c for c in found}
 
 
@@ -108,9 +131,9 @@ def all_configurations() -> dict[str, SolverConfiguration]:
 DEFAULT_CONFIGURATIONS = (
     "ipopt-amd",
     "ipopt-auto",
+    "ipopt-gauss-newton",
     "fatrop",
     "sqpmethod-qpoases",
-    "sqpmethod-osqp",
     "sqpmethod-hpipm",
     "crocoddyl-boxfddp",
     "mim-csqp",

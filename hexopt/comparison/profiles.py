@@ -1,15 +1,19 @@
 r"""Dolan–Moré performance profiles of a sweep (time and iterations; verified runs only).
 
-For problem :math:`p` and configuration :math:`s` let :math:`t_{p,s}` be the median solve time
-(or iteration count) over the repeats if *every* repeat's trajectory passed verification, else
-:math:`\infty` (not converged, not verified, timed out, crashed, unavailable or lost all count
-as unsolved). With :math:`r_{p,s} = t_{p,s} / \min_{s'} t_{p,s'}` the profile of :math:`s` is
+For problem :math:`p` and configuration :math:`s` let :math:`t_{p,s}` be the median solve CPU
+time (or iteration count) over the repeats if *every* repeat converged (the solver's verdict)
+and its trajectory passed verification (the verifier's), else :math:`\infty` (not converged,
+not verified, stopped at a limit, refused, crashed, unavailable or lost all count as
+unsolved). With :math:`r_{p,s} = t_{p,s} / \min_{s'} t_{p,s'}` the profile of :math:`s` is
 
 .. math:: \rho_s(\tau) = \frac{|\{p : r_{p,s} \le \tau\}|}{n_p},
 
 the fraction of problems :math:`s` solves within a factor :math:`\tau` of the best:
 :math:`\rho_s(1)` is how often it wins, :math:`\rho_s(\infty)` how often it solves at all
 (E. D. Dolan and J. J. Moré, Math. Program. 91, 2002).
+
+The time is CPU time (:attr:`RunRecord.solve_cpu_s`), not wall time: on a machine shared with
+other jobs, wall time measures the sharing as much as the solver.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from numpy.typing import NDArray
 
 from hexopt.comparison.records import RunRecord
 
-METRICS = {"solve_s": "solve time", "iterations": "iterations"}
+METRICS = {"solve_cpu_s": "solve CPU time", "iterations": "iterations"}
 
 
 def cost_table(
@@ -43,7 +47,8 @@ def cost_table(
         for j, s in enumerate(solvers):
             runs = [r for r in records if r.problem == p and r.solver == s]
             values = [float(getattr(r, metric)) for r in runs]
-            if runs and all(r.verified for r in runs) and all(math.isfinite(v) for v in values):
+            solved = all(r.converged and r.verified for r in runs)
+            if runs and solved and all(math.isfinite(v) for v in values):
                 table[i, j] = max(float(np.median(values)), 1e-12)
     return problems, solvers, table
 

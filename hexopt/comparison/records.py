@@ -1,10 +1,11 @@
 """One run of a comparison (problem × configuration × repeat) and what it measured.
 
-Statuses: ``converged`` / the back-end's own status when it did not converge, ``timeout``
-(killed at the wall-time limit), ``crashed`` (the solver process died), ``error`` (the task
-raised), ``unavailable`` (this installation cannot run the configuration: :attr:`note` says
-why), ``lost`` (its Dask worker died twice). Only :attr:`RunRecord.verified` runs count as
-solved in the profiles.
+Statuses: ``converged`` / the back-end's own status when it did not converge, ``cpu_limit``
+(killed at its CPU-time limit), ``timeout`` (killed at the wall-time limit), ``refused`` (the
+back-end cannot be set up for this NLP: :attr:`note` says why), ``crashed`` (the solver process
+died), ``error`` (the task raised), ``unavailable`` (this installation cannot run the
+configuration: :attr:`note` says why), ``lost`` (its Dask worker died twice). Only runs both
+:attr:`RunRecord.converged` and :attr:`RunRecord.verified` count as solved in the profiles.
 """
 
 from __future__ import annotations
@@ -27,6 +28,9 @@ class RunRecord:
             scale; for a peer, no dynamics gap).
         verified: ``hexopt verify``'s checks all passed on the written trajectory file.
         solve_s: Wall time of the solve alone [s].
+        solve_cpu_s: CPU time of the solve alone (user + system, all threads of the solver
+            process) [s]: the profiles' time, fair on a shared machine where wall time is not.
+        cpu_s: CPU time of the whole solver process (plan, build, solve, output) [s].
         build_s: Time to schedule, guess, transcribe and set the solver up [s].
         wall_s: Wall time of the whole task (solver process start to verdict) [s].
         iterations: Solver iterations (-1 unknown).
@@ -51,6 +55,8 @@ class RunRecord:
     converged: bool = False
     verified: bool = False
     solve_s: float = math.nan
+    solve_cpu_s: float = math.nan
+    cpu_s: float = math.nan
     build_s: float = math.nan
     wall_s: float = math.nan
     iterations: int = -1

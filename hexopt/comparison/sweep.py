@@ -49,7 +49,10 @@ class SweepOptions:
         configurations: Solver configurations.
         out: Output folder.
         repeats: Runs of each problem × configuration (>= 1).
-        timeout_s: Wall-time limit of one run's solver process [s] (> 0).
+        cpu_limit_s: CPU-time limit of one run's solver process [s] (> 0; a configuration may
+            have a lower one): the limit that is fair on a shared machine.
+        timeout_s: Wall-time limit of one run's solver process [s] (> 0): a generous backstop
+            for a process that waits without computing.
         scheduler: Address of an existing Dask scheduler (None: a local cluster).
         n_workers: Worker processes of the local cluster (>= 1).
     """
@@ -58,7 +61,8 @@ class SweepOptions:
     configurations: tuple[SolverConfiguration, ...]
     out: Path
     repeats: int = 1
-    timeout_s: float = 600.0
+    cpu_limit_s: float = 600.0
+    timeout_s: float = 3600.0
     scheduler: str | None = None
     n_workers: int = 2
     machine: str = field(default_factory=socket.gethostname)
@@ -72,6 +76,10 @@ class SweepOptions:
             raise ConfigError("--repeats", self.repeats, "must be >= 1")
         if not (self.timeout_s > 0 and math.isfinite(self.timeout_s)):
             raise ConfigError("--timeout", self.timeout_s, "must be a positive number of seconds")
+        if not (self.cpu_limit_s > 0 and math.isfinite(self.cpu_limit_s)):
+            raise ConfigError(
+                "--cpu-limit", self.cpu_limit_s, "must be a positive number of seconds"
+            )
         if self.n_workers < 1:
             raise ConfigError("--workers", self.n_workers, "must be >= 1")
         names = [p.stem for p in self.problems]
@@ -81,7 +89,9 @@ class SweepOptions:
     def tasks(self) -> list[SolverTask]:
         """Every run, problem-major."""
         return [
-            SolverTask(p.stem, str(p.resolve()), p.read_text(), c, r, self.timeout_s)
+            SolverTask(
+                p.stem, str(p.resolve()), p.read_text(), c, r, self.timeout_s, self.cpu_limit_s
+            )
             for p in self.problems
             for c in self.configurations
             for r in range(self.repeats)

@@ -22,6 +22,23 @@ import crocoddyl
 import numpy as np
 
 
+def _constraint_bounds(differential: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Copies of the bounds of ``differential``'s constraints.
+
+    Crocoddyl's constraint manager sizes its bound vectors when a constraint is added but fills
+    them only in ``calc``: read before, they are uninitialised memory (bounds read that way made
+    mim-solvers' CSQP diverge: NaN constraint norms, steps of 1e248). So one ``calc`` at the
+    neutral state first; the bounds do not depend on the state.
+    """
+    data = differential.createData()
+    differential.calc(data, differential.state.zero(), np.zeros(differential.nu))
+    lb = np.array(differential.g_lb, dtype=float, copy=True)
+    ub = np.array(differential.g_ub, dtype=float, copy=True)
+    if not (np.all(lb <= ub) and not np.isnan(lb).any() and not np.isnan(ub).any()):
+        raise ValueError("the differential model's constraint bounds are not ordered numbers")
+    return lb, ub
+
+
 class ConstantAccelerationData(crocoddyl.ActionDataAbstract):  # type: ignore[misc]
     """Data of :class:`ConstantAccelerationIntegrator` (holds the differential model's data)."""
 
@@ -49,9 +66,11 @@ class ConstantAccelerationIntegrator(crocoddyl.ActionModelAbstract):  # type: ig
         )  # fmt: skip
         self.differential = differential
         self.dt = float(dt)
-        self.g_lb, self.g_ub = differential.g_lb, differential.g_ub
+        if differential.ng:
+            self.g_lb, self.g_ub = _constraint_bounds(differential)
         if differential.has_control_limits:
-            self.u_lb, self.u_ub = differential.u_lb, differential.u_ub
+            self.u_lb = np.array(differential.u_lb, dtype=float, copy=True)
+            self.u_ub = np.array(differential.u_ub, dtype=float, copy=True)
 
     def createData(self) -> ConstantAccelerationData:  # noqa: N802 - Crocoddyl's API
         """Create this model's data."""

@@ -12,6 +12,7 @@ peers environment (:mod:`hexopt.comparison.peer_environment`).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,7 +25,11 @@ from hexopt.trajopt.schedule import knot_schedule
 
 #: Peer solver name → walk-model flavour.
 PEER_SOLVERS = {"crocoddyl-boxfddp": "soft", "mim-csqp": "hard"}
-CSQP_TOLERANCE = 1e-4  # mim-solvers' KKT termination tolerance
+#: mim-solvers CSQP settings. Its default filter line search accepts every full step on this
+#: problem and cycles (gaps ~0.1, KKT ~2 for good); the merit-function line search converges.
+#: Its QPs are solved by ADMM to 1e-4 (mim-solvers' default), which leaves the KKT residual at
+#: ~1e-3 once gaps and constraints are ~1e-10: the KKT tolerance is set there.
+CSQP_SETTINGS = {"use_filter_line_search": False, "termination_tolerance": 1e-3}
 FEASIBILITY_TOL = 1e-8  # largest dynamics gap of a converged solution
 
 
@@ -34,8 +39,9 @@ class PeerResult:
 
     Attributes:
         trajectory: The solution as a hexopt trajectory; status, converged, iterations,
-            objective: the solver's; solve_s: wall time of the solve [s]; build_s: of the
-            shooting problem [s]; stats: more numbers (gaps, constraint norm).
+            objective: the solver's; solve_s: wall time of the solve [s]; solve_cpu_s: its CPU
+            time [s]; build_s: wall time of building the shooting problem [s]; stats: more
+            numbers (gaps, constraint norm).
     """
 
     trajectory: Any
@@ -44,14 +50,37 @@ class PeerResult:
     iterations: int
     objective: float
     solve_s: float
+    solve_cpu_s: float
     build_s: float
     stats: dict[str, Any] = field(default_factory=dict)
 
 
+def _iteration_callback(module: Any, on_iteration: Callable[[int], None]) -> Any:
+    """A ``module.CallbackAbstract`` (Crocoddyl's or mim-solvers') calling ``on_iteration``."""
+
+    class Progress(module.CallbackAbstract):  # type: ignore[misc, name-defined]
+        def __init__(self) -> None:
+            module.CallbackAbstract.__init__(self)
+
+        def __call__(self, solver: Any, *args: Any) -> None:
+            on_iteration(int(solver.iter) + 1)
+
+    return Progress()
+
+
 def solve_with_peer(
-    solver_name: str, plan: Any, terrain: Any, robot: Any, options: TrajoptOptions, max_iter: int
+    solver_name: str,
+    plan: Any,
+    terrain: Any,
+    robot: Any,
+    options: TrajoptOptions,
+    max_iter: int,
+    *,
+    on_iteration: Callable[[int], None] | None = None,
 ) -> PeerResult:
     """Solve ``plan`` with the peer ``solver_name`` (a key of :data:`PEER_SOLVERS`).
+
+    ``on_iteration`` is called with the iteration count after every iteration.
 
     Raises:
         ValueError: an unknown peer name.
@@ -87,13 +116,18 @@ def solve_with_peer(
         import mim_solvers
 
         solver = mim_solvers.SolverCSQP(problem)
-        solver.termination_tolerance = CSQP_TOLERANCE
+        for name, value in CSQP_SETTINGS.items():
+            setattr(solver, name, value)
+        callbacks: Any = mim_solvers
     else:
         solver = crocoddyl.SolverBoxFDDP(problem)
+        callbacks = crocoddyl
+    if on_iteration is not None:
+        solver.setCallbacks([_iteration_callback(callbacks, on_iteration)])
     build_s = time.perf_counter() - start
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     success = bool(solver.solve(xs, us, max_iter, False))
-    solve_s = time.perf_counter() - start
+    solve_s, solve_cpu_s = time.perf_counter() - start, time.process_time() - cpu_start
     xs_out, us_out = np.array(solver.xs), np.array(solver.us)
     problem.calc(list(xs_out), list(us_out))
     gaps = max(
@@ -115,6 +149,6 @@ def solve_with_peer(
         plan.robot, stats | {"solve_time": solve_s},
     )  # fmt: skip
     return PeerResult(
-        trajectory, status, converged, int(solver.iter), float(solver.cost), solve_s, build_s,
-        stats,
+        trajectory, status, converged, int(solver.iter), float(solver.cost), solve_s, solve_cpu_s,
+        build_s, stats,
     )  # fmt: skip
