@@ -34,15 +34,17 @@ def test_a_run_over_its_wall_time_is_killed_and_recorded_as_timeout(tmp_path):
 
 
 def test_a_run_over_its_cpu_time_is_stopped_and_says_how_far_it_got(tmp_path):
-    """A configuration's own 2 s CPU limit for build + solve stops IPOPT on the short walk
-    (about 5 s of CPU on an idle machine): status cpu_limit, the CPU time used, the stage it was
-    in and the plan it was solving are recorded; no trajectory."""
+    """A 1 s CPU limit for the solve stops IPOPT with an L-BFGS Hessian on the short walk (about
+    6 s of solve CPU for its 300 iterations): status cpu_limit, the CPU time used, the stage it
+    was in (solving), the iterations done and the plan it was solving are recorded; no
+    trajectory."""
     path = short_flat_problem(tmp_path)
-    limited = replace(all_configurations()["ipopt-amd"], cpu_limit_s=2.0)
+    limited = replace(all_configurations()["ipopt-lbfgs"], cpu_limit_s=1.0)
     outcome = run_task(SolverTask(path.stem, str(path), path.read_text(), limited, 0, 300.0))
     r = outcome.record
-    assert r.status == "cpu_limit" and "CPU-time limit of 2 s for build + solve" in r.note, r
-    assert r.cpu_s >= 1.5 and r.plan_id and "while " in r.note
+    assert r.status == "cpu_limit" and "CPU-time limit of 1 s for the solve" in r.note, r
+    assert r.cpu_s > 1.0 and r.plan_id and "while solving, after at least" in r.note
+    assert 0 < r.iterations < 300
     assert not r.verified and outcome.trajectory is None
 
 

@@ -31,8 +31,8 @@ class SolverConfiguration:
             (a key of :data:`hexopt.comparison.peers.solve.PEER_SOLVERS`).
         description: One line for the summary.
         unavailable: Why this installation cannot run it (empty when it can).
-        cpu_limit_s: CPU-time limit of this configuration's build + solve [s] (after the
-            footstep plan), for configurations known not to converge; ``None``: only the
+        cpu_limit_s: CPU-time limit of this configuration's solve [s] (from the moment the
+            solver is set up), for configurations known not to converge; ``None``: only the
             sweep's limit on the whole run.
     """
 
@@ -102,15 +102,15 @@ def all_configurations() -> dict[str, SolverConfiguration]:
                 hessian="gauss_newton"),
         # 300 iterations (its limit) without converging on a 15 cm walk: capped
         _casadi("ipopt-lbfgs", "IPOPT + MUMPS (AMD), limited-memory (L-BFGS) Hessian",
-                hessian="limited_memory", cpu_limit_s=60.0),
+                hessian="limited_memory", cpu_limit_s=30.0),
         # 300 iterations without converging on a 15 cm walk (17 s of CPU): capped
         _casadi("fatrop", "fatrop (structure-exploiting interior point)", solver="fatrop",
-                cpu_limit_s=45.0),
+                cpu_limit_s=30.0),
         # not one SQP iteration done in 90 s of CPU on a 15 cm walk: capped
         _casadi("sqpmethod-qpoases", "SQP, qpOASES QPs (active set)", solver="sqpmethod",
-                qp_solver="qpoases", cpu_limit_s=30.0),
+                qp_solver="qpoases", cpu_limit_s=15.0),
         _casadi("sqpmethod-osqp", "SQP, OSQP QPs (ADMM)", solver="sqpmethod", qp_solver="osqp",
-                cpu_limit_s=60.0),
+                cpu_limit_s=30.0),
         _hpipm(),
     ]  # fmt: skip
     descriptions = {
@@ -118,7 +118,7 @@ def all_configurations() -> dict[str, SolverConfiguration]:
         "mim-csqp": "mim-solvers CSQP, limits as constraints (outside CasADi)",
     }
     # CSQP: an SQP iteration costs ~2 s of CPU on a 15 cm walk (1000 ADMM iterations per QP)
-    limits = {"mim-csqp": 60.0}
+    limits = {"mim-csqp": 45.0}
     for peer in PEER_SOLVERS:
         found.append(
             SolverConfiguration(peer, "peer", {"peer": peer}, descriptions[peer],

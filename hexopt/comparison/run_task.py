@@ -53,7 +53,7 @@ class SolverTask:
         configuration: The solver configuration; repeat: repeat index.
         timeout_s: Wall-time limit of the solver process [s].
         cpu_limit_s: CPU-time limit of the whole solver process [s] (a configuration's own
-            :attr:`~SolverConfiguration.cpu_limit_s` limits its build + solve further).
+            :attr:`~SolverConfiguration.cpu_limit_s` limits its solve further).
     """
 
     problem: str
@@ -208,7 +208,7 @@ def _stopped(task: SolverTask, end: ProcessEnd, folder: Path) -> TaskOutcome:
     elif end.over_cpu_limit(stop_s):
         status = "cpu_limit"
         which = (
-            f"its CPU-time limit of {own:g} s for build + solve"
+            f"its CPU-time limit of {own:g} s for the solve"
             if own is not None and own < task.cpu_limit_s
             else f"the CPU-time limit of {task.cpu_limit_s:g} s"
         )

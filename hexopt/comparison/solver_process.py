@@ -23,6 +23,7 @@ import resource
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -75,6 +76,9 @@ def build_plan(problem_path: Path, out_dir: Path) -> tuple[Any, Any, Any, Any]:
 def limit_cpu_from_now(limit_s: float | None, grace_s: float = 5.0) -> float | None:
     """Lower this process's CPU-time limit to ``limit_s`` more than it has used so far.
 
+    The kernel counts whole seconds: the limit is rounded up to the next whole second of the
+    process's CPU time.
+
     The kernel sends SIGXCPU (which ends the process) when it is reached, SIGKILL ``grace_s``
     later. A limit already lower (the sweep's, set by the parent) is kept.
 
@@ -94,8 +98,17 @@ def limit_cpu_from_now(limit_s: float | None, grace_s: float = 5.0) -> float | N
     return None if soft == resource.RLIM_INFINITY else float(soft)
 
 
-def optimize_timed(plan: Any, terrain: Any, robot: Any, options: Any, progress: ProgressFile):
+def optimize_timed(
+    plan: Any,
+    terrain: Any,
+    robot: Any,
+    options: Any,
+    progress: ProgressFile,
+    before_solve: Callable[[], None],
+) -> tuple[Any, float]:
     """:func:`hexopt.trajopt.optimize.optimize_plan`, step by step, with the solve's CPU time.
+
+    ``before_solve`` is called once the solver is set up, just before it starts.
 
     Returns:
         The :class:`~hexopt.trajopt.optimize.TrajoptResult` and the CPU time of the solve
@@ -106,7 +119,7 @@ def optimize_timed(plan: Any, terrain: Any, robot: Any, options: Any, progress: 
 
     prepared = prepare_problem(plan, terrain, robot, options)
     solver, setup_s = make_solver(prepared.nlp, options, progress.iteration)
-    progress.update(stage="solving")
+    before_solve()
     start = time.process_time()
     out = run_solver(solver, prepared.nlp, options, setup_s)
     solve_cpu_s = time.process_time() - start
@@ -122,15 +135,19 @@ def solve(configuration: SolverConfiguration, problem_path: Path, out_dir: Path)
     start = time.perf_counter()
     problem, terrain, robot, plan = build_plan(problem_path, out_dir)
     facts: dict[str, Any] = {"plan_id": plan_digest(plan), "plan_s": time.perf_counter() - start}
-    stop_at = limit_cpu_from_now(configuration.cpu_limit_s)
-    progress.update(stage="building the problem", plan_id=facts["plan_id"], cpu_stop_s=stop_at)
+    progress.update(stage="building the problem", plan_id=facts["plan_id"])
+
+    def before_solve() -> None:
+        stop_at = limit_cpu_from_now(configuration.cpu_limit_s)
+        progress.update(stage="solving", cpu_stop_s=stop_at)
+
     options = configuration.trajopt_options(problem.trajopt)
     if configuration.kind == "peer":
         from hexopt.comparison.peers.solve import solve_with_peer
 
         peer = solve_with_peer(
             configuration.overrides["peer"], plan, terrain, robot, options, options.max_iter,
-            on_iteration=progress.iteration,
+            on_iteration=progress.iteration, before_solve=before_solve,
         )  # fmt: skip
         trajectory = peer.trajectory
         violation = max(peer.stats.get("max_gap", 0.0), peer.stats.get("constraint_norm", 0.0))
@@ -140,7 +157,7 @@ def solve(configuration: SolverConfiguration, problem_path: Path, out_dir: Path)
             "solve_cpu_s": peer.solve_cpu_s, "function_s": None, "max_violation": violation,
         }  # fmt: skip
     else:
-        result, solve_cpu_s = optimize_timed(plan, terrain, robot, options, progress)
+        result, solve_cpu_s = optimize_timed(plan, terrain, robot, options, progress, before_solve)
         trajectory = result.trajectory
         facts |= {
             "status": result.status, "converged": result.converged,

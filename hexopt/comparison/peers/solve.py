@@ -77,10 +77,12 @@ def solve_with_peer(
     max_iter: int,
     *,
     on_iteration: Callable[[int], None] | None = None,
+    before_solve: Callable[[], None] | None = None,
 ) -> PeerResult:
     """Solve ``plan`` with the peer ``solver_name`` (a key of :data:`PEER_SOLVERS`).
 
-    ``on_iteration`` is called with the iteration count after every iteration.
+    ``on_iteration`` is called with the iteration count after every iteration,
+    ``before_solve`` once the shooting problem is built, just before the solver starts.
 
     Raises:
         ValueError: an unknown peer name.
@@ -125,6 +127,8 @@ def solve_with_peer(
     if on_iteration is not None:
         solver.setCallbacks([_iteration_callback(callbacks, on_iteration)])
     build_s = time.perf_counter() - start
+    if before_solve is not None:
+        before_solve()
     start, cpu_start = time.perf_counter(), time.process_time()
     success = bool(solver.solve(xs, us, max_iter, False))
     solve_s, solve_cpu_s = time.perf_counter() - start, time.process_time() - cpu_start
