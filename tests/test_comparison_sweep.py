@@ -41,9 +41,10 @@ def rows(path) -> list[dict]:
 
 
 def test_a_sweep_writes_every_file_and_a_rerun_resumes(tmp_path):
-    """IPOPT, the Crocoddyl peer and an unavailable configuration on a 2-worker local cluster:
-    every run is recorded, IPOPT's verified trajectory is under runs/, the peer either verifies
-    or says why it could not run, and a second call with the same folder runs nothing again."""
+    """IPOPT, the Crocoddyl peer and sqpmethod/HPIPM on a 2-worker local cluster:
+    every run is recorded with its CPU time, IPOPT's verified trajectory is under runs/, the peer
+    either verifies or says why it could not run, HPIPM converges or says why not, and a second
+    call with the same folder runs nothing again."""
     path = short_flat_problem(tmp_path)
     options = SweepOptions(
         problems=(path,),
@@ -61,10 +62,11 @@ def test_a_sweep_writes_every_file_and_a_rerun_resumes(tmp_path):
     else:
         assert peer.converged and peer.verified, peer
         assert peer.plan_id == ipopt.plan_id  # the same footstep plan
-    assert (
-        records["sqpmethod-hpipm"].status in ("unavailable", "converged")
-        or records["sqpmethod-hpipm"].note
+    hpipm = records["sqpmethod-hpipm"]
+    assert hpipm.status == "converged" or (
+        hpipm.status in ("unavailable", "refused") and hpipm.note
     )
+    assert ipopt.solve_cpu_s > 0 and ipopt.cpu_s > ipopt.solve_cpu_s
     for name in ("results.csv", "profiles.png", "summary.md"):
         assert (tmp_path / "out" / name).is_file()
     assert "## Every run" in (tmp_path / "out" / "summary.md").read_text()

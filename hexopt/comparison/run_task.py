@@ -196,8 +196,11 @@ def _stopped(task: SolverTask, end: ProcessEnd, folder: Path) -> TaskOutcome:
     """The record of a solver process stopped at a limit or crashed (no trajectory)."""
     progress = read_progress(folder)
     reached = f"while {progress.get('stage', 'starting')}"
-    if progress.get("iterations") is not None:
-        reached += f", after at least {progress['iterations']} iterations"
+    done = progress.get("iterations")
+    if done == 0:
+        reached += ", before its first iteration ended"
+    elif done is not None:
+        reached += f", after at least {done} iterations"
     facts: dict[str, object] = {"cpu_s": end.cpu_s, "plan_id": str(progress.get("plan_id", ""))}
     facts["iterations"] = int(progress.get("iterations", -1))
     stop_s = progress.get("cpu_stop_s") or task.cpu_limit_s
