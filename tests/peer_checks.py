@@ -25,11 +25,9 @@ def walk(n_steps: int):
     return robot, terrain, tripod_walk_plan(robot, terrain, n_steps=n_steps)
 
 
-def derivatives() -> dict:
-    import pinocchio as pin
-
-    from hexopt.comparison.peers.rule_integrator import ConstantAccelerationIntegrator
-    from hexopt.comparison.peers.walk_model import WalkLimits, WalkModelBuilder
+def two_step_walk():
+    """Robot, terrain, knot schedule, initial guess and limits of a two-step tripod walk."""
+    from hexopt.comparison.peers.walk_model import WalkLimits
     from hexopt.trajopt.guess import initial_guess
     from hexopt.trajopt.schedule import knot_schedule
 
@@ -39,6 +37,16 @@ def derivatives() -> dict:
     limits = WalkLimits(0.9, 1.0, 0.02, 0.25, np.asarray(robot.tau_max),
                         np.asarray(robot.v_max), np.asarray(robot.q_lower),
                         np.asarray(robot.q_upper))  # fmt: skip
+    return robot, terrain, schedule, guess, limits
+
+
+def derivatives() -> dict:
+    import pinocchio as pin
+
+    from hexopt.comparison.peers.rule_integrator import ConstantAccelerationIntegrator
+    from hexopt.comparison.peers.walk_model import WalkModelBuilder
+
+    robot, terrain, schedule, guess, limits = two_step_walk()
     out = {}
     rng = np.random.default_rng(0)
     for flavour in ("soft", "hard"):
@@ -95,16 +103,9 @@ def derivatives() -> dict:
 def bounds() -> dict:
     """The hard model's constraint bounds as the integrator holds them, built fresh (no calc
     yet), and as the differential model reports them after a calc, for every knot."""
-    from hexopt.comparison.peers.walk_model import WalkLimits, WalkModelBuilder
-    from hexopt.trajopt.guess import initial_guess
-    from hexopt.trajopt.schedule import knot_schedule
+    from hexopt.comparison.peers.walk_model import WalkModelBuilder
 
-    robot, terrain, plan = walk(2)
-    schedule = knot_schedule(plan, 6).in_leg_order(plan.leg_names, tuple(robot.leg_names))
-    guess = initial_guess(robot, schedule)
-    limits = WalkLimits(0.9, 1.0, 0.02, 0.25, np.asarray(robot.tau_max),
-                        np.asarray(robot.v_max), np.asarray(robot.q_lower),
-                        np.asarray(robot.q_upper))  # fmt: skip
+    robot, terrain, schedule, guess, limits = two_step_walk()
     problem = WalkModelBuilder(robot, terrain, schedule, guess, limits, "hard").shooting_problem()
     held = [(np.array(m.g_lb), np.array(m.g_ub)) for m in problem.runningModels]
     xs = [problem.x0.copy()] * (len(held) + 1)

@@ -92,7 +92,7 @@ def plot_profiles(records: Sequence[RunRecord], path: str | Path, *, machine: st
             ax.set_ylim(-0.02, 1.02)
             ax.set_xlabel(f"τ (within τ × the best {label})")
             ax.set_title(f"{label}, {len(problems)} problems", fontsize=8)
-        axes[0].set_ylabel("fraction of problems solved (verified)")
+        axes[0].set_ylabel("fraction of problems solved\n(converged and verified)")
         axes[1].legend(frameon=False, fontsize=6, loc="center left", bbox_to_anchor=(1.0, 0.5))
         if machine:
             figure.suptitle(f"performance profiles — {machine}", fontsize=8)
