@@ -21,14 +21,18 @@ def test_optimize_writes_failed_file_and_exits_5(tmp_path, capsys):
     """``hexopt optimize``: trajectory.FAILED.npz (no trajectory.npz), report.json with the
     failed check, exit 5 and an error line naming the check."""
     robot = load_robot("snake_monster")
-    terrain = make_terrain("flat", length=1.0, width=1.0)
-    plan = tripod_walk_plan(robot, terrain, n_steps=2, step_length=0.06, phase_duration=0.8)
+    # a swing crosses the riser between two clearance checks (edge_aware_clearance is off by
+    # default): converged, and 4 mm under the required clearance on the dense check
+    terrain = make_terrain("stairs", length=1.2, width=1.0, riser=0.04, tread=0.5, start_x=0.25,
+                           n_steps=1)  # fmt: skip
+    plan = tripod_walk_plan(robot, terrain, n_steps=2, step_length=0.12, phase_duration=0.8,
+                            step_height=0.03)  # fmt: skip
     save_terrain(terrain, tmp_path / "terrain.npz")
     plan.save(tmp_path / "plan.json")
     out = tmp_path / "out"
     code = main(
         ["optimize", str(tmp_path / "plan.json"), "--terrain", str(tmp_path / "terrain.npz")]
-        + ["--out", str(out), "--knots-per-phase", "4", "--tau-scale", "0.4", "--no-diagnose"]
+        + ["--out", str(out), "--knots-per-phase", "4", "--no-diagnose"]
     )
     captured = capsys.readouterr()
     assert code == 5, captured.err
@@ -38,8 +42,8 @@ def test_optimize_writes_failed_file_and_exits_5(tmp_path, capsys):
     assert report["solver"]["converged"] is True
     assert report["trajectory"] == "trajectory.FAILED.npz"
     failed = [c["name"] for c in report["verification"]["checks"] if not c["passed"]]
-    assert failed == ["dense_torque_limits"]
-    assert "failed verification: dense_torque_limits" in captured.err
+    assert failed == ["swing_clearance"]
+    assert "failed verification: swing_clearance" in captured.err
     assert "Traceback" not in captured.err
 
 
@@ -48,9 +52,12 @@ def test_plan_writes_rejected_file_and_exits_5(tmp_path, capsys):
     """``hexopt plan``: trajectory.rejected.npz (no trajectory.npz), report.json verdict,
     exit 5."""
     problem = tmp_path / "p.toml"
-    text = (problems_dir() / "flat.toml").read_text().replace("x = 1.5", "x = 0.3")
+    # stairs without edge-aware clearance: a riser crossed between two clearance checks
+    text = (problems_dir() / "stairs.toml").read_text()
     problem.write_text(
-        text + "\n[trajopt]\nknots_per_phase = 4\ntau_scale = 0.4\ndiagnose = false\n"
+        text.replace(
+            "edge_aware_clearance = true", "edge_aware_clearance = false\ndiagnose = false"
+        )
     )
     out = tmp_path / "out"
     code = main(["plan", str(problem), "--out", str(out), "--pictures", "none", "--quiet"])
@@ -59,9 +66,9 @@ def test_plan_writes_rejected_file_and_exits_5(tmp_path, capsys):
     names = {p.name for p in out.iterdir()}
     assert "trajectory.rejected.npz" in names and "trajectory.npz" not in names
     report = json.loads((out / "report.json").read_text())
-    assert "dense_torque_limits" in json.dumps(report)
+    assert "swing_clearance" in json.dumps(report)
     assert "FAILED" in captured.out
     # the rejected file is tied to its problem by hash: verified alone, it fails the same way
     assert main(["verify", str(out / "trajectory.rejected.npz"), "--dense", "10"]) == 5
     alone = capsys.readouterr()
-    assert "content hash matches" in alone.out and "dense_torque_limits" in alone.err
+    assert "content hash matches" in alone.out and "swing_clearance" in alone.err

@@ -129,7 +129,7 @@ class WalkingFormulation:
             IntervalSwingClearance(options.swing_samples),
             SampledDynamicsBase(m),
             SampledTorqueLimits(m),
-            SampledFrictionCone(m, pyramid),
+            SampledFrictionCone(pyramid=pyramid, samples=m),
         )
         knot_costs = (Torque, JointVelocity, Acceleration, Posture, BodyLevel, BodyTracking,
                       StanceVelocityCost, SwingTracking)  # fmt: skip

@@ -30,14 +30,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from hexopt.trajopt.formulation.contact import friction_rows
+from hexopt.trajopt.formulation.contact import FrictionCone, friction_rows
 from hexopt.trajopt.formulation.dynamics import BASE_AXES
-from hexopt.trajopt.formulation.parameters import (
-    CONTACT_NORMALS,
-    CONTACT_TANGENTS_1,
-    CONTACT_TANGENTS_2,
-    FRICTION_COEFFICIENT,
-)
 from hexopt.trajopt.formulation.quantities import IntervalQuantities, limits
 from hexopt.trajopt.formulation.term import (
     INF,
@@ -112,7 +106,7 @@ class SampledTorqueLimits(Constraint):
 
 
 @dataclass(frozen=True)
-class SampledFrictionCone(Constraint):
+class SampledFrictionCone(FrictionCone):
     """Sample forces of the feet down over the interval inside the friction cone, pushing.
 
     Per foot and sample: the friction rows of
@@ -120,27 +114,14 @@ class SampledFrictionCone(Constraint):
     """
 
     samples: int = 2
-    pyramid: bool = True
 
     name = "interval_friction_cone"
-    relaxation = 1e-3
-    parameters = (CONTACT_NORMALS, CONTACT_TANGENTS_1, CONTACT_TANGENTS_2, FRICTION_COEFFICIENT)
-
-    @property
-    def unit(self) -> str:  # type: ignore[override]
-        """``m·g`` (pyramid) or ``(m·g)²`` (cone)."""
-        return "m·g" if self.pyramid else "(m·g)²"
-
-    @property
-    def scale(self) -> float:  # type: ignore[override]
-        """A meaningful violation."""
-        return 1e-6 if self.pyramid else 1e-8
 
     def size(self, dims: Dims) -> int:
         """Friction rows and one normal row per foot and sample."""
         return self._per_sample_rows(dims.nf) * self.samples
 
-    def rows(self, x: IntervalQuantities) -> Any:
+    def rows(self, x: IntervalQuantities) -> Any:  # type: ignore[override]
         """Per sample: the friction rows of all feet, then their normal forces."""
         out = []
         for g in x.g0:
