@@ -31,9 +31,12 @@ from typing import Any
 
 DESCRIPTION = "whole-body NLP: 8-step Snake Monster tripod walk on rough terrain, levers, solvers"
 SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp")
+#: The first is the baseline: the NLP before issue #13 (SX kernels, unscaled variables,
+#: OpenBLAS's own threads, limits at the knots only).
 DEFAULT_LEVERS = (
-    "sx:exact:linear_solver_threads=0:variable_scaling=False,"
-    "compiled:exact:linear_solver_threads=0:variable_scaling=False,"
+    "sx:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
+    "compiled:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
+    "compiled:exact:dynamics_samples=0,"
     "compiled:exact,compiled:gauss_newton,compiled:limited_memory"
 )
 #: Quoted from issue #13 (measured by another engineer on this machine kind; not run here).
