@@ -61,8 +61,7 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     terrain = problem.build_terrain()
     robot = load_robot(problem.robot.spec)
     costmap = compute_costmap(terrain, model=problem.costmap_model)
-    with tempfile.TemporaryDirectory() as folder:
-        plan = plan_problem_footsteps(problem, terrain, costmap, robot, False, Path(folder))
+    plan = plan_problem_footsteps(problem, terrain, costmap, robot, False)
     options = problem.trajopt.with_(diagnose=False, **changes)
     prepared = prepare_problem(plan, terrain, robot, options)
     solver, setup = make_solver(prepared.nlp, options)
