@@ -220,6 +220,7 @@ def test_user_png_terrain(tmp_path):
         np.testing.assert_allclose(used["heights"], given["heights"], atol=0.02 / 255)
 
 
+@pytest.mark.slow
 def test_not_converged_is_reported_and_never_written_as_success(tmp_path):
     """An NLP stopped after 2 iterations: exit 4, verdict not-converged, no trajectory.npz."""
     import json

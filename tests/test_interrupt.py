@@ -55,6 +55,7 @@ def test_block_without_sigint_runs_normally():
             raise ValueError("not an interrupt")
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
     """A real SIGINT while IPOPT iterates inside a real ``hexopt plan`` run at a terminal: exit
     130 within 5 s of the signal, "interrupted" on stderr, no diagnosis or pictures, no output

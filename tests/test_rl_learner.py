@@ -20,6 +20,7 @@ def _config(**kw):
     return LearnerConfig(episodes=2, families=("rubble", "stones"), episode=SHORT, **kw)
 
 
+@pytest.mark.slow
 def test_seeded_run_reproduces(tmp_path):
     """Two runs with the same seed learn the same weights and the same curve."""
     a, _ = learn(_config(seed=3), tmp_path / "a", progress=False)

@@ -105,6 +105,7 @@ def test_moved_joint_breaks_the_integration_rule(walk):
     assert not report.passed
 
 
+@pytest.mark.slow
 def test_too_low_torque_limits_are_reported_infeasible_by_name(robot, flat, plan):
     """With 2 % of the URDF torque limits the NLP fails and names the torque constraint."""
     options = FAST.with_(tau_scale=0.02, max_iter=40)
