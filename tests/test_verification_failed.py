@@ -52,8 +52,11 @@ def test_plan_writes_rejected_file_and_exits_5(tmp_path, capsys):
     """``hexopt plan``: trajectory.rejected.npz (no trajectory.npz), report.json verdict,
     exit 5."""
     problem = tmp_path / "p.toml"
-    # stairs without edge-aware clearance: a riser crossed between two clearance checks
+    # stairs without edge-aware clearance and with a 0.07 m swing apex (stairs.toml keeps
+    # 0.09 m): a riser is crossed between two clearance checks
     text = (problems_dir() / "stairs.toml").read_text()
+    assert "step_height = 0.09" in text and "edge_aware_clearance = true" in text
+    text = text.replace("step_height = 0.09", "step_height = 0.07")
     problem.write_text(
         text.replace(
             "edge_aware_clearance = true", "edge_aware_clearance = false\ndiagnose = false"
