@@ -55,11 +55,25 @@ def test_daisy_like_urdf_is_generated_and_torque_tight(robots):
     assert (robots_dir() / "daisy_like" / "daisy_like.urdf").read_text() == gen.urdf_text()
     robot = robots["daisy_like"]
     assert 19.5 < robot.mass < 21.5
-    assert gen.PARAMETERS["FEMUR"] == gen.PARAMETERS["TIBIA_DOWN"] == 0.325
+    assert gen.DAISY_LIKE.femur == gen.DAISY_LIKE.tibia_down == 0.325
+    assert [a.model for a in gen.DAISY_LIKE.actuators] == ["X8-9", "X8-16", "X8-16"]
     np.testing.assert_allclose(sorted(set(np.round(robot.tau_max, 6))), [9.0, 16.0])
     tripod = [leg for leg in robot.leg_names if leg in ("left_front", "left_rear", "right_middle")]
     stance = static_stance(robot, robot.standing_configuration(), tripod)
     assert stance.feasible and 0.75 < stance.torque_ratio.max() < 1.0
+
+
+def test_hexapod_parameters_are_validated(gen):
+    """A non-positive length or mass, or hips out of front-middle-rear order, is refused at
+    construction, naming the field."""
+    from dataclasses import replace
+
+    with pytest.raises(ValueError, match="femur_mass"):
+        replace(gen.SNAKE_MONSTER, femur_mass=0.0)
+    with pytest.raises(ValueError, match="hip_x"):
+        replace(gen.SNAKE_MONSTER, hip_x=(0.0, 0.125, -0.125))
+    with pytest.raises(ValueError, match="X5-4"):
+        replace(gen.SNAKE_MONSTER.yaw_actuator, effort=-1.0)
 
 
 def test_hexapod_sizes_and_names(hexapod):
@@ -77,16 +91,18 @@ def test_hexapod_sizes_and_names(hexapod):
 
 def test_hexapod_mass_matches_parameter_set(gen, hexapod):
     """Total mass = chassis + 6 x (three actuators, femur, tibia, foot), about 13.8 kg."""
-    actuators = sum(a[0] for a in gen.ACTUATORS.values())
-    leg = actuators + gen.FEMUR_MASS + gen.TIBIA_MASS + gen.FOOT_MASS
-    assert hexapod.mass == pytest.approx(gen.CHASSIS_MASS + 6 * leg, abs=1e-9)
+    p = gen.SNAKE_MONSTER
+    actuators = sum(a.mass for a in p.actuators)
+    leg = actuators + p.femur_mass + p.tibia_mass + p.foot_mass
+    assert hexapod.mass == pytest.approx(p.chassis_mass + 6 * leg, abs=1e-9)
     assert hexapod.mass == pytest.approx(13.8, abs=0.05)
 
 
 def test_hexapod_limits_match_actuators(gen, hexapod):
     """Each joint's position, velocity and effort limits are its HEBI actuator's."""
-    for kind, actuator in (("j1_yaw", "X5-4"), ("j2_pitch", "X8-9"), ("j3_knee", "X5-9")):
-        _, _, limit, effort, velocity = gen.ACTUATORS[actuator]
+    p = gen.SNAKE_MONSTER
+    for kind, actuator in zip(("j1_yaw", "j2_pitch", "j3_knee"), p.actuators):
+        limit, effort, velocity = actuator.limit, actuator.effort, actuator.velocity
         mask = np.array([name.endswith(kind) for name in hexapod.joint_names])
         assert mask.sum() == 6
         assert np.allclose(hexapod.q_upper[mask], limit) and np.allclose(
@@ -100,10 +116,11 @@ def test_hexapod_hips_and_inertia(gen, hexapod):
     """Hips at x in {+-0.125, 0}, y = +-0.0925 at mid-height; chassis inertia as specified."""
     hips = hexapod.hip_positions
     assert set(np.round(hips[:, 0], 6)) == {0.125, 0.0, -0.125}
-    assert np.allclose(np.abs(hips[:, 1]), gen.HIP_Y) and np.allclose(hips[:, 2], 0)
+    assert np.allclose(np.abs(hips[:, 1]), gen.SNAKE_MONSTER.hip_y) and np.allclose(hips[:, 2], 0)
     root = ET.parse(hexapod.urdf_path).getroot()
     inertia = root.find("link[@name='base_link']/inertial/inertia")
-    assert [float(inertia.get(k)) for k in ("ixx", "iyy", "izz")] == list(gen.CHASSIS_INERTIA)
+    principal = [float(inertia.get(k)) for k in ("ixx", "iyy", "izz")]
+    assert principal == list(gen.SNAKE_MONSTER.chassis_inertia)
 
 
 def test_foot_frame_is_sphere_bottom_in_nominal_posture(hexapod):

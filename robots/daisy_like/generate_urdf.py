@@ -3,9 +3,9 @@
 Modelled on HEBI's Daisy (about 20 kg, 0.325 m femur and tibia, X8 actuators with 9–16 N·m
 continuous torque). It is built by the Snake Monster's generator
 (``robots/snake_monster/generate_urdf.py``, same leg layout, frames and sign conventions) with
-the parameter set below; run ``python robots/daisy_like/generate_urdf.py`` after changing one
-(a test checks the committed URDF is this script's output). Inertias are those of the simple
-shapes of that generator, combined with the parallel-axis theorem.
+the parameter set :data:`DAISY_LIKE` below; run ``python robots/daisy_like/generate_urdf.py``
+after changing one (a test checks the committed URDF is this script's output). Inertias are
+those of the simple shapes of that generator, combined with the parallel-axis theorem.
 """
 
 from __future__ import annotations
@@ -17,36 +17,11 @@ from types import ModuleType
 
 HERE = Path(__file__).resolve().parent
 
-# --- parameter set [m, kg, kg m^2, rad, N m, rad/s] -----------------------------------------
-PARAMETERS = {
-    "CHASSIS_SIZE": (0.48, 0.30, 0.10),
-    "CHASSIS_MASS": 6.7,
-    "CHASSIS_INERTIA": (0.0558, 0.1342, 0.1790),  # solid box of that size and mass
-    "HIP_X": {"front": 0.20, "middle": 0.0, "rear": -0.20},
-    "HIP_Y": 0.15,
-    "COXA": 0.08,
-    "FEMUR": 0.325,
-    "FEMUR_MASS": 0.45,
-    "FEMUR_RADIUS": 0.02,
-    "TIBIA_OUT": 0.03,
-    "TIBIA_DOWN": 0.325,
-    "TIBIA_MASS": 0.35,
-    "TIBIA_RADIUS": 0.015,
-    "FOOT_RADIUS": 0.025,
-    "FOOT_MASS": 0.05,
-    # the generator's three actuator slots (J1 yaw, J2 pitch, J3 knee): HEBI X8-9 at the yaw,
-    # X8-16 at pitch and knee; mass, box (x, y, z), limit (+-), effort, velocity
-    "ACTUATORS": {
-        "X5-4": (0.49, (0.110, 0.076, 0.045), 1.05, 9.0, 3.3),
-        "X8-9": (0.50, (0.110, 0.076, 0.045), 1.57, 16.0, 1.6),
-        "X5-9": (0.50, (0.110, 0.076, 0.045), 1.57, 16.0, 1.6),
-    },
-}
 
-
-def _base_generator() -> ModuleType:
+def _load_hexapod_generator() -> ModuleType:
+    """The Snake Monster's generator module (``robots/`` is not a package, so load by path)."""
     path = HERE.parent / "snake_monster" / "generate_urdf.py"
-    spec = importlib.util.spec_from_file_location("daisy_like_base_generator", path)
+    spec = importlib.util.spec_from_file_location("snake_monster_generate_urdf", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module  # dataclasses need their module registered
@@ -54,15 +29,36 @@ def _base_generator() -> ModuleType:
     return module
 
 
+hexapod = _load_hexapod_generator()
+
+# --- parameter set [m, kg, kg m^2, rad, N m, rad/s] -----------------------------------------
+DAISY_LIKE = hexapod.HexapodParameters(
+    chassis_size=(0.48, 0.30, 0.10),
+    chassis_mass=6.7,
+    chassis_inertia=(0.0558, 0.1342, 0.1790),  # solid box of that size and mass
+    hip_x=(0.20, 0.0, -0.20),
+    hip_y=0.15,
+    coxa=0.08,
+    femur=0.325,
+    femur_mass=0.45,
+    femur_radius=0.02,
+    tibia_out=0.03,
+    tibia_down=0.325,
+    tibia_mass=0.35,
+    tibia_radius=0.015,
+    foot_radius=0.025,
+    foot_mass=0.05,
+    # HEBI modules: model, mass, box (x, y, z), limit (+-), effort, velocity
+    yaw_actuator=hexapod.Actuator("X8-9", 0.49, (0.110, 0.076, 0.045), 1.05, 9.0, 3.3),
+    pitch_actuator=hexapod.Actuator("X8-16", 0.50, (0.110, 0.076, 0.045), 1.57, 16.0, 1.6),
+    knee_actuator=hexapod.Actuator("X8-16", 0.50, (0.110, 0.076, 0.045), 1.57, 16.0, 1.6),
+)
+PROVENANCE = "(robots/snake_monster) with the parameter set of robots/daisy_like/generate_urdf.py"
+
+
 def urdf_text() -> str:
     """Write the complete URDF document."""
-    gen = _base_generator()
-    for name, value in PARAMETERS.items():
-        setattr(gen, name, value)
-    text = gen.urdf_text()
-    origin = "(robots/snake_monster) with the parameter set of robots/daisy_like/generate_urdf.py"
-    text = text.replace("from the Snake Monster parameter set", origin)
-    return text.replace('<robot name="snake_monster">', '<robot name="daisy_like">')
+    return hexapod.urdf_text(DAISY_LIKE, robot_name="daisy_like", provenance=PROVENANCE)
 
 
 def main() -> int:
