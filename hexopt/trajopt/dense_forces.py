@@ -19,17 +19,9 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from hexopt.trajopt.formulation.parameters import tangent_basis
+from hexopt.robot.contact_geometry import pyramid_rows
 
 N_SIDES = 16  # faces of the pyramid inscribed in the friction cone
-
-
-def _cone_rows(normal: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
-    """Rows ``C`` with ``C f >= [f_min, 0, ...]``: normal force, then the inscribed pyramid."""
-    t1, t2 = tangent_basis(normal)
-    angles = 2.0 * np.pi * np.arange(N_SIDES) / N_SIDES
-    dirs = np.cos(angles)[:, None] * t1 + np.sin(angles)[:, None] * t2
-    return np.vstack([normal, mu * np.cos(np.pi / N_SIDES) * normal - dirs])
 
 
 def distribute_forces(
@@ -79,7 +71,7 @@ def _solve(
 ) -> NDArray[np.float64] | None:
     ns = len(target)
     eq = np.hstack([base_jacobians[i].T for i in range(ns)])
-    cone = sp.block_diag([_cone_rows(normals[i], mu) for i in range(ns)])
+    cone = sp.block_diag([pyramid_rows(normals[i], mu, N_SIDES) for i in range(ns)])
     blocks = [sp.csc_matrix(eq), cone]
     lower = np.r_[base_rnea, np.tile(np.r_[min_normal, np.zeros(N_SIDES)], ns)]
     upper = np.r_[base_rnea, np.full((N_SIDES + 1) * ns, np.inf)]

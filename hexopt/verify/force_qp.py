@@ -22,6 +22,8 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from hexopt.robot.contact_geometry import pyramid_rows
+
 
 @dataclass(frozen=True)
 class ForceQPResult:
@@ -41,25 +43,6 @@ class ForceQPResult:
 
 #: Inputs at or beyond this magnitude are refused (OSQP treats 1e30 as infinity).
 QP_INPUT_LIMIT = 1e20
-
-
-def tangent_basis(normal: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Two unit vectors orthogonal to ``normal`` and to each other."""
-    n = normal / np.linalg.norm(normal)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    t1 = np.cross(n, helper)
-    t1 /= np.linalg.norm(t1)
-    return t1, np.cross(n, t1)
-
-
-def pyramid_rows(normal: NDArray[np.float64], mu: float, n_sides: int) -> NDArray[np.float64]:
-    """Rows ``C [n_sides + 1, 3]``: ``C f >= 0`` iff f is in the inscribed pyramid (and f·n ≥ 0)."""
-    n = normal / np.linalg.norm(normal)
-    t1, t2 = tangent_basis(n)
-    mu_in = mu * np.cos(np.pi / n_sides)
-    angles = 2.0 * np.pi * np.arange(n_sides) / n_sides
-    dirs = np.cos(angles)[:, None] * t1 + np.sin(angles)[:, None] * t2
-    return np.vstack([n, mu_in * n - dirs])
 
 
 def solve_force_qp(

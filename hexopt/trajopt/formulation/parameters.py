@@ -11,19 +11,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.footsteps.support import support_halfplanes
+from hexopt.robot.contact_geometry import tangent_basis
 from hexopt.trajopt.formulation.term import Parameter, ProblemData
 from hexopt.trajopt.schedule import KnotSchedule, touchdown
 
 MAX_EDGES = 6  # support-polygon half-planes per knot (hexapod: at most 6 stance feet)
-
-
-def tangent_basis(normal: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Two unit vectors spanning the plane orthogonal to ``normal``."""
-    n = normal / np.linalg.norm(normal)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    t1 = np.cross(n, helper)
-    t1 /= np.linalg.norm(t1)
-    return t1, np.cross(n, t1)
 
 
 def support_polygon(
