@@ -77,6 +77,7 @@ def plan(
     replay: bool = True,
     progress: bool = False,
     echo: Callable[[str], None] | None = None,
+    stages_after: int = 0,
     **options: Any,
 ) -> PlanResult:
     """Plan a whole-body trajectory for a problem, in memory: nothing is written.
@@ -101,6 +102,9 @@ def plan(
             by :meth:`PlanResult.write`.
         progress: Show progress bars of the long stages.
         echo: Where the stage lines go (e.g. ``print``; default: nowhere).
+        stages_after: Stages you will time on the same ``echo`` after the run, counted in the
+            stage lines' total: ``hexopt.pipeline.result.write_stage_count(pictures)`` when you
+            then call :meth:`PlanResult.write` with that ``echo`` (as ``hexopt plan`` does).
         **options: Fields of :class:`~hexopt.trajopt.options.TrajoptOptions`,
             :class:`~hexopt.footsteps.options.PlannerOptions` or
             :class:`~hexopt.gait.options.GaitOptions` (e.g. ``knots_per_phase=4``,
@@ -130,7 +134,14 @@ def plan(
     if costmap is not None:
         problem = replace(problem, costmap_model=costmap)
     problem = with_options(problem, **options)
-    return run_pipeline(problem, terrain=heightmap, replay=replay, progress=progress, echo=echo)
+    return run_pipeline(
+        problem,
+        terrain=heightmap,
+        replay=replay,
+        progress=progress,
+        echo=echo,
+        stages_after=stages_after,
+    )
 
 
 def with_options(problem: Problem, **options: Any) -> Problem:

@@ -66,9 +66,15 @@ def test_plan_result_holds_every_stage(short_walk):
 
 def test_write_then_verify_the_file(short_walk, tmp_path):
     """write() puts the data files and pictures in place, and the written trajectory, loaded
-    and verified on its own, passes every check."""
+    and verified on its own, passes every check; its stage lines continue the run's count
+    to one total (the files, then the pictures)."""
     _, result = short_walk
-    written = result.write(tmp_path / "out", pictures="static")
+    lines: list[str] = []
+    written = result.write(tmp_path / "out", pictures="static", echo=lines.append)
+    assert [line for line in lines if line.startswith("[")] == [
+        "[7/8] files ...",
+        "[8/8] pictures ...",
+    ]
     assert set(written.files) == DATA_FILES | STATIC_PICTURES
     assert set(os.listdir(tmp_path / "out")) == set(written.files)  # no staging left behind
     report = hexopt.verify_trajectory(hexopt.load_trajectory(tmp_path / "out" / "trajectory.npz"))

@@ -265,3 +265,33 @@ def test_map_too_rough_to_cross(tmp_path):
     assert "no path to the goal" in result.stderr and "furthest state" in result.stderr
     assert "search_failed.png" in result.stderr
     assert sorted(p.name for p in out.iterdir()) == ["search_failed.png"]
+
+
+def test_stage_lines_count_to_one_total(tmp_path, capsys):
+    """`hexopt plan` numbers its stage lines [1/N] to [N/N] with one N known from the start:
+    the run's stages and the write's (here 7: no replay, no pictures), in order, each once."""
+    import re
+
+    from hexopt.cli import main
+
+    problem = tmp_path / "short.toml"
+    text = (problems_dir() / "flat.toml").read_text()
+    for old, new in (
+        ("x = 1.5", "x = 0.3"),
+        ("length = 2.5", "length = 1.2"),
+        ("width = 1.2", "width = 1.0"),
+    ):
+        assert old in text
+        text = text.replace(old, new, 1)  # a 0.3 m walk on a 1.2 m x 1.0 m map
+    problem.write_text(text + "\n[trajopt]\nknots_per_phase = 4\n")
+    out = tmp_path / "out"
+    args = ["--out", str(out), "--no-replay", "--pictures", "none", "--quiet"]
+    code = main(["plan", str(problem), *args])
+    stderr = capsys.readouterr().err
+    assert code == 0, stderr
+    lines = re.findall(r"^\[(\d+)/(\d+)\] (.+) \.\.\.$", stderr, flags=re.MULTILINE)
+    names = [name for _, _, name in lines]
+    assert names == [
+        "terrain", "robot", "cost map", "footsteps", "trajectory NLP", "verification", "files",
+    ], stderr  # fmt: skip
+    assert [(int(k), int(n)) for k, n, _ in lines] == [(k, 7) for k in range(1, 8)], stderr

@@ -57,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from hexopt.commands._terrain_options import terrain_file_options
     from hexopt.paths import problems_dir
     from hexopt.pipeline import customise_problem, format_summary, prepare_output
+    from hexopt.pipeline.result import write_stage_count
 
     path = args.problem if args.problem is not None else problems_dir() / "default.toml"
     problem = customise_problem(
@@ -69,7 +70,11 @@ def run(args: argparse.Namespace) -> int:
     out_dir = prepare_output(problem.output_dir)  # before any work, creating nothing
     try:
         result = hexopt.plan(
-            problem, replay=not args.no_replay, progress=not args.quiet, echo=_stderr
+            problem,
+            replay=not args.no_replay,
+            progress=not args.quiet,
+            echo=_stderr,
+            stages_after=write_stage_count(args.pictures),
         )
     except PlanningError as error:
         if error.draw_failure is not None:

@@ -35,6 +35,15 @@ if TYPE_CHECKING:
 PICTURE_LEVELS = ("all", "static", "none")
 
 
+def write_stage_count(pictures: str) -> int:
+    """The stages :meth:`PlanResult.write` times: the files, then the pictures unless ``"none"``.
+
+    A caller that echoes the run and the write on one stream passes this as the run's
+    ``stages_after`` (:func:`hexopt.plan`), so every stage line counts to the same total.
+    """
+    return 1 + int(pictures != "none")
+
+
 @dataclass(frozen=True)
 class WrittenRun:
     """What :meth:`PlanResult.write` wrote.
@@ -173,7 +182,7 @@ class PlanResult:
         folder = prepare_output(self.problem.output_dir if out_dir is None else out_dir)
         clock = StageClock(
             echo or (lambda line: None),
-            total=len(self.stages) + 1 + int(pictures != "none"),
+            total=len(self.stages) + write_stage_count(pictures),
             stages=list(self.stages),
         )
         with staging_dir(folder) as staged:

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from contextlib import AbstractContextManager
 from typing import TYPE_CHECKING
 
+from hexopt.errors import ConfigError
 from hexopt.learning import compute_costmap
 from hexopt.pipeline.clock import StageClock
 from hexopt.pipeline.footsteps import plan_problem_footsteps
@@ -27,6 +28,14 @@ from hexopt.robot.check import check_gait
 if TYPE_CHECKING:
     from hexopt.terrain.heightmap import HeightMap
 
+#: The stages every run times, in order; a run with the replay on adds "replay in MuJoCo".
+RUN_STAGES = ("terrain", "robot", "cost map", "footsteps", "trajectory NLP", "verification")
+
+
+def run_stage_count(replay: bool) -> int:
+    """The stages :func:`run_pipeline` times: :data:`RUN_STAGES`, plus the replay if asked."""
+    return len(RUN_STAGES) + int(replay)
+
 
 def run_pipeline(
     problem: Problem,
@@ -35,6 +44,7 @@ def run_pipeline(
     replay: bool = True,
     progress: bool = False,
     echo: Callable[[str], None] | None = None,
+    stages_after: int = 0,
 ) -> PlanResult:
     """Solve ``problem`` end to end, in memory: nothing is written.
 
@@ -48,6 +58,9 @@ def run_pipeline(
         replay: Replay the verified trajectory in MuJoCo (``hexopt plan --no-replay``: False).
         progress: Show progress bars of the long stages.
         echo: Where the stage lines go (default: nowhere).
+        stages_after: Stages the caller will time on the same ``echo`` after the run
+            (:meth:`PlanResult.write`: :func:`~hexopt.pipeline.result.write_stage_count`),
+            counted in the total of the stage lines so that ``[k/N]`` has one ``N`` throughout.
 
     Raises:
         TerrainError: start or goal off the map, heights out of proportion to the robot, or
@@ -57,9 +70,13 @@ def run_pipeline(
         PlanningError: the footstep search found no way to the goal (its ``draw_failure``
             draws the furthest state into a folder).
         HexoptError: any stage's input error.
+        ConfigError: ``stages_after`` is negative.
 
     """
-    clock = StageClock(echo or (lambda line: None), total=6 + int(replay), ticking=progress)
+    if stages_after < 0:
+        raise ConfigError("stages_after", stages_after, "must be >= 0")
+    total = run_stage_count(replay) + stages_after
+    clock = StageClock(echo or (lambda line: None), total=total, ticking=progress)
     with clock.stage("terrain") as note:
         if terrain is None:
             terrain = problem.build_terrain()
