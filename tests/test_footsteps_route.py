@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hexopt.footsteps.crossings import bridged_trench, exact_cost
+from hexopt.footsteps.crossings import bridged_trench
 from hexopt.footsteps.route import HEADINGS, find_route, heading_index, passability
 from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.walker import LegGeometry
@@ -16,9 +16,8 @@ def geom():
     return LegGeometry.from_robot(load_robot("snake_monster"))
 
 
-def passable_map(geom, hm, top):
+def passable_map(geom, hm, safe):
     steps = StepLengths.build(geom.default_stride(), geom.reach_lengths(), 2)
-    safe = exact_cost(hm, top, 0.03) < 0.5
     return passability(hm, safe, geom.nominal_feet[:, :2], steps.longest / 2)
 
 
@@ -44,8 +43,8 @@ def test_route_goes_over_the_bridge(geom):
     """With the straight way blocked by a trench too wide to cross, the route crosses the trench
     where the bridge is, ends at the goal, and the guide's distance to go is never shorter
     than the straight distance, equal to it where the goal is in sight."""
-    hm, top = bridged_trench(bridge_y=0.2)
-    passable = passable_map(geom, hm, top)
+    hm, cost = bridged_trench(bridge_y=0.2)
+    passable = passable_map(geom, hm, cost < 0.5)
     route = find_route(hm, passable, (0.0, 0.0), (1.6, 0.0))
     assert route is not None
     assert route.waypoints[-1] == pytest.approx([1.6, 0.0]) and route.remaining[-1] == 0.0
@@ -64,5 +63,5 @@ def test_route_goes_over_the_bridge(geom):
 
 def test_no_route_across_a_trench_with_no_way_round(geom):
     """A 50 cm trench across the whole map leaves no passable route."""
-    hm, top = bridged_trench(bridge_y=10.0)
-    assert find_route(hm, passable_map(geom, hm, top), (0.0, 0.0), (1.6, 0.0)) is None
+    hm, cost = bridged_trench(bridge_y=10.0)
+    assert find_route(hm, passable_map(geom, hm, cost < 0.5), (0.0, 0.0), (1.6, 0.0)) is None

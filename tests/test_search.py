@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 from hexopt.cli import exit_code
 from hexopt.errors import PlanningError
 from hexopt.footsteps.body_qp import feet_in_base, rotation_zyx
-from hexopt.footsteps.crossings import bridged_trench, exact_cost, random_crossing, trench
+from hexopt.footsteps.crossings import bridged_trench, family_crossing, random_crossing, truth_cost
 from hexopt.footsteps.geometric_cost import geometric_cost
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.plan import FootstepPlan
@@ -355,8 +355,8 @@ def test_trench_is_crossed_with_long_steps_only_over_it(robot, geom):
     """Over a 12 cm trench (18 cm of unsafe ground with the 3 cm margins) every leg steps
     across once; only steps that cross the trench are longer than the stride (+1 cm), and some
     are; the fixed-stride search fails."""
-    hm, top = trench(gap_width=0.12, depth=0.25, start_x=0.6)
-    cost = exact_cost(hm, top, 0.03)
+    truth = family_crossing("trench", gap_width=0.12, depth=0.25, start_x=0.6)
+    hm, cost = truth.heightmap, truth_cost(truth)
     goal = Goal(1.4, 0.0, 0.1)
     plan = plan_on(robot, geom, hm, goal, cost=cost)
     check_plan(plan, robot, geom, hm, goal)
@@ -374,9 +374,10 @@ def test_trench_wider_than_the_longest_step_is_reported(robot, geom):
     the clear PlanningError (how far it got, why, a hint) before the trench, quickly."""
     opts = PlannerOptions()
     longest = StepLengths.build(geom.default_stride(), geom.reach_lengths(), 2).longest_step
-    hm, top = trench(gap_width=longest, depth=0.25, start_x=0.6)
+    truth = family_crossing("trench", gap_width=longest, depth=0.25, start_x=0.6)
+    hm, cost = truth.heightmap, truth_cost(truth)
     with pytest.raises(PlanningError) as info:
-        plan_on(robot, geom, hm, Goal(1.5, 0.0, 0.1), cost=exact_cost(hm, top, 0.03))
+        plan_on(robot, geom, hm, Goal(1.5, 0.0, 0.1), cost=cost)
     failure = info.value.furthest
     assert failure.furthest.feet[:, 0].max() < 0.6
     assert failure.stats.nodes_expanded <= opts.max_expansions
@@ -386,8 +387,7 @@ def test_trench_wider_than_the_longest_step_is_reported(robot, geom):
 def test_blocked_straight_way_is_walked_around(robot, geom):
     """A 50 cm trench across the straight way, solid ground beyond y = 0.2 m: the search follows
     the route over the solid side, turning towards it and back, with every foothold safe."""
-    hm, top = bridged_trench(bridge_y=0.2)
-    cost = exact_cost(hm, top, 0.03)
+    hm, cost = bridged_trench(bridge_y=0.2)
     goal = Goal(1.6, 0.0, 0.1)
     plan = plan_on(robot, geom, hm, goal, cost=cost)
     check_plan(plan, robot, geom, hm, goal)
@@ -402,6 +402,6 @@ def test_blocked_straight_way_is_walked_around(robot, geom):
 @pytest.mark.slow
 def test_without_the_route_the_blocked_way_fails(robot, geom):
     """Without the route (planner.route = false) the same blocked trench stops the search."""
-    hm, top = bridged_trench(bridge_y=0.2)
+    hm, cost = bridged_trench(bridge_y=0.2)
     with pytest.raises(PlanningError):
-        plan_on(robot, geom, hm, Goal(1.6, 0.0, 0.1), cost=exact_cost(hm, top, 0.03), route=False)
+        plan_on(robot, geom, hm, Goal(1.6, 0.0, 0.1), cost=cost, route=False)

@@ -3,10 +3,11 @@
 Setup: for each family of :func:`hexopt.footsteps.crossings.random_crossing` (stones: 9–10 cm
 stones, 12–13 cm pitch, 15–20 cm drops, 20–25 % missing; trench: 4–12 cm wide, 25 cm deep;
 with ``--families ... detour``: a 50 cm trench with solid ground to one side)
-and each of ``--seeds`` seeds, the terrain and its exact-geometry cost map (safe = every point
-within 3 cm on a top face), so a failure is the search's, not the cost map's. The Snake
-Monster with a tripod gait plans from (0, 0) to the far side with :func:`plan_footsteps`,
-once with the default planner options (adaptive step length) and once with the **baseline**
+and each of ``--seeds`` seeds, the terrain and its exact-geometry cost map (safe = every grid
+point within 3 cm on one top face: the truth of :mod:`hexopt.terrain.families`), so a failure is
+the search's, not the cost map's. The Snake Monster with a tripod gait plans from (0, 0) to
+the far side with :func:`plan_footsteps`, once with the default planner options (adaptive step
+length) and once with the **baseline**
 in the same job: the search as it was before adaptive steps and routes (``stretch_levels =
 0``, ``max_stride = stride``, ``route = false``) at the nominal stride or ``--baseline-stride``.
 Reported per family and configuration: success rate, median and max search time, mean
