@@ -14,9 +14,8 @@ from hexopt.learning.reinforcement.experiment import (
 from hexopt.learning.reinforcement.terrain_sets import (
     HELD_OUT_SEED,
     TUNING_SEED,
-    held_out_terrain,
+    evaluation_terrain,
     training_terrain,
-    tuning_terrain,
 )
 
 
@@ -26,23 +25,29 @@ def test_held_out_maps_are_in_the_target_ranges_and_apart_from_training():
     training seed (training refuses them), and the two sets differ."""
     for k in range(5):
         for kind in ("target", "family"):
-            assert held_out_terrain("stones", k, kind=kind).params["stone_size"] >= 0.09
-            assert tuning_terrain("stones", k, kind=kind).params["stone_size"] >= 0.09
-            assert held_out_terrain("trench", k, kind=kind).params["gap_width"] <= 0.12
-        params = held_out_terrain("stones", k).params
+            for seed_set in ("held-out", "tuning"):
+                stones = evaluation_terrain("stones", k, seed_set, kind=kind)
+                trench = evaluation_terrain("trench", k, seed_set, kind=kind)
+                assert stones.params["stone_size"] >= 0.09
+                assert trench.params["gap_width"] <= 0.12
+        params = evaluation_terrain("stones", k, "held-out").params
         assert params["missing"] == 0.2 and params["depth"] == 0.18
         assert params["spacing"] - params["stone_size"] == pytest.approx(0.035)
-    assert held_out_terrain("stones", 0).seed == HELD_OUT_SEED >= TUNING_SEED >= 2**31
+    first = evaluation_terrain("stones", 0, "held-out")
+    assert first.seed == HELD_OUT_SEED >= TUNING_SEED >= 2**31
     with pytest.raises(ConfigError):
         training_terrain("stones", HELD_OUT_SEED)
-    a, b = held_out_terrain("trench", 0), tuning_terrain("trench", 0)
+    a, b = evaluation_terrain("trench", 0, "held-out"), evaluation_terrain("trench", 0, "tuning")
     assert not np.array_equal(a.heightmap.heights, b.heightmap.heights)
+    assert b.seed == TUNING_SEED
+    with pytest.raises(ConfigError, match="seed_set"):
+        evaluation_terrain("trench", 0, "training")
 
 
 def test_the_exact_cost_meets_the_target_and_the_inverse_fails():
     """A cost of 0 on safe cells and 1 elsewhere accepts every safe cell and rejects every hole
     (AUC 1); its inverse does the opposite (AUC 0)."""
-    ft = held_out_terrain("stones", 0)
+    ft = evaluation_terrain("stones", 0, "held-out")
     valid = np.ones(ft.heightmap.shape, bool)
     exact = np.where(ft.safe, 0.0, 1.0)
     good = map_accuracy(ft, exact, valid)
@@ -58,7 +63,7 @@ def test_the_exact_cost_meets_the_target_and_the_inverse_fails():
 def test_only_cells_beyond_the_start_platform_are_judged():
     """Safe cells on the start platform (x ≤ 0.5 m) do not count: a cost that rejects only
     them still accepts 100 % of the judged safe cells."""
-    ft = held_out_terrain("trench", 1)
+    ft = evaluation_terrain("trench", 1, "held-out")
     x = ft.heightmap.x_coords[None, :].repeat(ft.heightmap.shape[0], axis=0)
     cost = np.where(ft.hole | (x <= 0.5), 1.0, 0.0)
     result = map_accuracy(ft, cost, np.ones(ft.heightmap.shape, bool))

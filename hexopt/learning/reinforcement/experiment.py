@@ -1,6 +1,6 @@
 """``hexopt experiments rl``: the RL cost beside the supervised ones, on held-out terrains.
 
-**Protocol.** Held-out maps (:func:`~.terrain_sets.held_out_terrain`: seeds no training or
+**Protocol.** Held-out maps (:func:`~.terrain_sets.evaluation_terrain`: seeds no training or
 tuning run ever draws) of two families the RL model trained on — ``stones`` of side 9–16 cm
 and ``trench`` of 4–12 cm width, issue 12's target (the ``"target"`` kind) — and of a family
 absent from its training (``blocks``; the run refuses an RL model that trained on it). On each
@@ -55,7 +55,7 @@ from hexopt.io.atomic import (
 )
 from hexopt.learning.experiments import wilson_interval
 from hexopt.learning.reinforcement.accuracy import map_accuracy, pooled
-from hexopt.learning.reinforcement.terrain_sets import held_out_terrain, tuning_terrain
+from hexopt.learning.reinforcement.terrain_sets import SEED_SETS, evaluation_terrain
 from hexopt.terrain.heightmap import HeightMap
 
 FAMILIES = ("stones", "trench", "blocks")
@@ -73,8 +73,6 @@ MODELS = ("rl", "l1lr", "forest", "oracle", "geometric")
 GOAL_X = 1.4
 #: Tuning maps of the forest start at this index (the calibration's are 0, 1, ...).
 FOREST_TUNING_INDEX = 1000
-#: The map sets the experiment can run on.
-MAP_SETS = {"held-out": held_out_terrain, "tuning": tuning_terrain}
 
 
 def _forest(n_terrains: int, families: tuple[str, ...], seed: int) -> Any:
@@ -85,7 +83,7 @@ def _forest(n_terrains: int, families: tuple[str, ...], seed: int) -> Any:
     parts = []
     for k in range(n_terrains):
         family = families[k % len(families)]
-        hm = tuning_terrain(family, FOREST_TUNING_INDEX + k).heightmap
+        hm = evaluation_terrain(family, FOREST_TUNING_INDEX + k, "tuning").heightmap
         parts.append(terrain_patches(hm, sample_cells(hm, 400, rng), f"{family}-{k}"))
     data = parts[0]
     for part in parts[1:]:
@@ -155,9 +153,8 @@ def run_rl_experiment(
 
     if seeds < 0 or accuracy_seeds < max(1, seeds):
         raise ConfigError("seeds", (seeds, accuracy_seeds), "need seeds ≥ 0, accuracy ≥ seeds")
-    if maps not in MAP_SETS:
-        raise ConfigError("maps", maps, f"must be one of {', '.join(MAP_SETS)}")
-    draw = MAP_SETS[maps]
+    if maps not in SEED_SETS:
+        raise ConfigError("maps", maps, f"must be one of {', '.join(SEED_SETS)}")
     rl_info = _rl_info(rl_model)
     folder = ensure_output_dir(out)
     robot = load_robot("snake_monster")
@@ -174,7 +171,7 @@ def run_rl_experiment(
              for k in range(accuracy_seeds) if (family, kind, k) not in jobs]  # fmt: skip
     sets = {v: name for name, v in ACCURACY_SETS.items()}
     for family, kind, k in progress_bar(jobs, desc="experiments rl", disable=not progress):
-        ft = draw(family, k, kind=kind)
+        ft = evaluation_terrain(family, k, maps, kind=kind)
         for name, (cost, valid) in _cost_maps(ft.heightmap, models).items():
             if (family, kind) in sets and k < accuracy_seeds:
                 scored.append({"set": sets[family, kind], "seed": ft.seed, "model": name,

@@ -5,9 +5,10 @@ Every terrain is a procedural family of :mod:`hexopt.terrain.families` (its rang
 
 - **training** (:func:`training_terrain`): the episodes' terrains, seeds in ``[0, 2³¹)``
   drawn by the learner from ``default_rng([seed, episode])``, over the family's whole range;
-- **tuning** (:func:`tuning_terrain`): seeds from :data:`TUNING_SEED` — where the cost's
-  calibration is chosen (:mod:`.calibration`) and the experiment's forest is trained;
-- **held-out** (:func:`held_out_terrain`): seeds from :data:`HELD_OUT_SEED` — only ever
+- **tuning** (:func:`evaluation_terrain` with ``seed_set="tuning"``): seeds from
+  :data:`TUNING_SEED` — where the cost's calibration is chosen (:mod:`.calibration`) and the
+  experiment's forest is trained;
+- **held-out** (``seed_set="held-out"``): seeds from :data:`HELD_OUT_SEED` — only ever
   measured, never used to choose anything.
 
 Tuning and held-out maps come in two kinds (:data:`KINDS`):
@@ -35,6 +36,8 @@ from hexopt.terrain.families import FAMILIES, FamilyTerrain, make_family
 TUNING_SEED = 2**31 + 100_000
 #: First seed of the held-out maps.
 HELD_OUT_SEED = 2**31 + 900_000
+#: The sets of evaluation maps by name, with their first seeds.
+SEED_SETS = {"tuning": TUNING_SEED, "held-out": HELD_OUT_SEED}
 #: Kinds of tuning and held-out maps (module doc).
 KINDS = ("target", "family")
 #: Sizes drawn in both kinds: family → (parameter, low, high) [m].
@@ -76,36 +79,31 @@ def training_terrain(family: str, seed: int, resolution: float = 0.01) -> Family
     return make_family(family, int(seed), resolution=resolution)
 
 
-def _target_terrain(family: str, seed: int, resolution: float, kind: str) -> FamilyTerrain:
+def evaluation_terrain(
+    family: str, k: int, seed_set: str, resolution: float = 0.01, kind: str = "target"
+) -> FamilyTerrain:
+    """The ``k``-th map of ``family`` of ``kind`` in ``seed_set`` (module doc).
+
+    Args:
+        family: A family of :mod:`hexopt.terrain.families`.
+        k: Index of the map in its set (its seed is the set's first seed + ``k``).
+        seed_set: ``"tuning"`` (seeds from :data:`TUNING_SEED`) or ``"held-out"`` (from
+            :data:`HELD_OUT_SEED`), :data:`SEED_SETS`.
+        resolution: Grid spacing [m/cell].
+        kind: ``"target"`` or ``"family"`` (:data:`KINDS`).
+
+    Raises:
+        ConfigError: unknown family, seed set or kind.
+
+    """
     check_families([family])
+    if seed_set not in SEED_SETS:
+        raise ConfigError("seed_set", seed_set, f"must be one of {', '.join(SEED_SETS)}")
     if kind not in KINDS:
         raise ConfigError("kind", kind, f"must be one of {', '.join(KINDS)}")
+    seed = SEED_SETS[seed_set] + int(k)
     pinned = dict(TARGET_PINNED.get(family, {})) if kind == "target" else {}
     if family in TARGET_SIZES:
         name, low, high = TARGET_SIZES[family]
         pinned[name] = float(np.random.default_rng([seed, 12]).uniform(low, high))
-    return make_family(family, int(seed), resolution=resolution, **pinned)
-
-
-def tuning_terrain(
-    family: str, k: int, resolution: float = 0.01, kind: str = "target"
-) -> FamilyTerrain:
-    """The ``k``-th tuning map of ``family`` of ``kind`` (module doc).
-
-    Raises:
-        ConfigError: unknown family or kind.
-
-    """
-    return _target_terrain(family, TUNING_SEED + int(k), resolution, kind)
-
-
-def held_out_terrain(
-    family: str, k: int, resolution: float = 0.01, kind: str = "target"
-) -> FamilyTerrain:
-    """The ``k``-th held-out map of ``family`` of ``kind`` (module doc).
-
-    Raises:
-        ConfigError: unknown family or kind.
-
-    """
-    return _target_terrain(family, HELD_OUT_SEED + int(k), resolution, kind)
+    return make_family(family, seed, resolution=resolution, **pinned)
