@@ -206,11 +206,10 @@ def test_hexapod_static_torques_within_limits(hexapod, stance):
     assert result.feasible and result.torque_ratio.max() < 0.8
 
 
-# the Daisy-like legs (0.65 m) reach beyond the search's cap of twice the nominal height
-@pytest.mark.parametrize("name", [r for r in ROBOTS if r != "daisy_like"])
+@pytest.mark.parametrize("name", ROBOTS)
 def test_standing_height_range_is_tight(robots, name):
     """standing_configuration succeeds at both ends of standing_height_range and fails 2 mm
-    above it."""
+    above it (also for the Daisy-like legs, which reach beyond twice the nominal height)."""
     robot = robots[name]
     low, high = robot.standing_height_range()
     assert low < robot.nominal_body_height < high

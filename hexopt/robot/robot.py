@@ -18,6 +18,8 @@ from hexopt.robot.ik_numeric import NumericalLegIK
 from hexopt.robot.legs import Leg, LegIKResult
 
 IK_METHODS = ("auto", "analytic", "numerical")
+#: Highest body height, in nominal heights, :meth:`Robot.standing_height_range` searches.
+MAX_HEIGHT_FACTOR = 16
 
 
 class Robot:
@@ -303,23 +305,34 @@ class Robot:
         """Body heights [m] between which :meth:`standing_configuration` succeeds.
 
         The contiguous interval around :attr:`nominal_body_height` on a grid of ``step`` [m]
-        (from 0 to twice the nominal height) where every leg reaches its foot spot within
-        its joint limits.
+        where every leg reaches its foot spot within its joint limits. The grid runs from
+        ``step`` to twice the nominal height and is doubled while its top is still reachable
+        (long legs, as the Daisy-like hexapod's, reach beyond twice the nominal height), up to
+        :data:`MAX_HEIGHT_FACTOR` times the nominal height.
         """
-        heights = np.arange(step, 2 * self.nominal_body_height, step)
+        nominal = self.nominal_body_height
+        top = 2 * nominal
+        while True:
+            heights = np.arange(step, top, step)
+            ok = self._legs_reach_the_ground(heights)
+            lo = hi = int(np.argmin(np.abs(heights - nominal)))
+            while lo > 0 and ok[lo - 1]:
+                lo -= 1
+            while hi < len(heights) - 1 and ok[hi + 1]:
+                hi += 1
+            if hi < len(heights) - 1 or top >= MAX_HEIGHT_FACTOR * nominal:
+                return float(heights[lo]), float(heights[hi])
+            top *= 2
+
+    def _legs_reach_the_ground(self, heights: np.ndarray) -> np.ndarray:
+        """``[N]`` bool: every leg reaches its nominal foot spot ``heights`` [m] below the base."""
         ok = np.ones(len(heights), dtype=bool)
-        for leg, nominal in zip(self.legs, self._nominal_feet):
+        for leg, spot in zip(self.legs, self._nominal_feet):
             targets = np.column_stack(
-                [np.full_like(heights, nominal[0]), np.full_like(heights, nominal[1]), -heights]
+                [np.full_like(heights, spot[0]), np.full_like(heights, spot[1]), -heights]
             )
             ok &= self.leg_ik_batch(leg.name, targets)[1]
-        start = int(np.argmin(np.abs(heights - self.nominal_body_height)))
-        lo = hi = start
-        while lo > 0 and ok[lo - 1]:
-            lo -= 1
-        while hi < len(heights) - 1 and ok[hi + 1]:
-            hi += 1
-        return float(heights[lo]), float(heights[hi])
+        return ok
 
     def __repr__(self) -> str:
         return (
