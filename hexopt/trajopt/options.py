@@ -142,7 +142,11 @@ class TrajoptOptions:
         max_iter: Iteration limit of the solver.
         tolerance: Convergence tolerance of the solver (IPOPT ``tol``).
         constraint_tolerance: Acceptable constraint violation (IPOPT ``constr_viol_tol``).
-        expand: Expand the MX graph to SX before solving (faster evaluations, slower build).
+        expand: Expand the MX graph to SX before solving (faster evaluations, slower set-up),
+            for back-ends that differentiate it (CasADi's AD: fatrop, sqpmethod, IPOPT without
+            ``structured_derivatives``). A back-end given the structured derivatives evaluates
+            only ``f`` and ``g`` from the graph, and there it is never expanded: on the 8-step
+            bench walk that took the solver set-up from 2 s to 0.05 s, the solve unchanged.
         structured_derivatives: Give the solver Jacobian and Hessian assembled from one
             differentiated knot (:mod:`hexopt.trajopt.derivatives`) instead of CasADi's AD of
             the whole NLP (same values, set-up time independent of the number of knots).

@@ -105,7 +105,8 @@ def make_solver(
     scale = _variable_scale(nlp, options, backend.capabilities_for(options).variable_scaling)
     if scale is not None:
         nlp = scaled_nlp(nlp, scale)
-    settings = {"expand": options.expand, "print_time": False} | backend.settings(nlp, options)
+    settings = {"expand": expands_graph(nlp, options), "print_time": False}
+    settings |= backend.settings(nlp, options)
     callback = None
     if backend.capabilities_for(options).iteration_callback:
         # also without on_iteration: the callback is how Ctrl-C stops a solve
@@ -125,6 +126,17 @@ def make_solver(
     setattr(solver, "hexopt_name", backend.display_name(options))
     setattr(solver, "hexopt_scale", scale)  # the solver's variables are w / scale
     return solver, time.perf_counter() - start
+
+
+def expands_graph(nlp: WalkingNLP, options: TrajoptOptions) -> bool:
+    """Whether the solver gets the NLP's MX graph expanded into SX (the ``expand`` option).
+
+    Only for back-ends that differentiate the graph: one given the structured derivatives
+    (IPOPT) evaluates just ``f`` and ``g`` from it, where expanding every knot's rigid-body
+    dynamics into one SX graph buys nothing and costs most of the solver's set-up.
+    """
+    custom = backend_for(options).capabilities_for(options).custom_derivatives
+    return options.expand and not (custom and nlp.derivatives is not None)
 
 
 def _variable_scale(
