@@ -86,7 +86,9 @@ def test_knot_only_limits_are_broken_at_the_interval_ends(walk):
 
 @pytest.mark.slow
 def test_dynamics_samples_keep_the_limits_at_the_interval_ends(walk):
-    """The same walk with dynamics samples: at every interval end some forces inside the NLP's
-    own inscribed pyramid keep every torque within its limit."""
-    ratio = worst_interval_end(walk[0], _solve(walk, 2), sides=4, outer=False)
+    """The same walk with the default dynamics samples: at every interval end some forces
+    inside the NLP's own inscribed pyramid keep every torque within its limit."""
+    samples = TrajoptOptions().dynamics_samples
+    assert samples >= 1
+    ratio = worst_interval_end(walk[0], _solve(walk, samples), sides=4, outer=False)
     assert ratio <= 1.0 + 1e-6

@@ -132,7 +132,11 @@ class TrajoptOptions:
             one its end, before the acceleration changes) where the NLP enforces the base rows
             of the dynamics, the torque limits and the friction cone with contact forces of
             their own, so that the limits hold between knots, on the dense trajectory; 0 keeps
-            them at the knots only. See :mod:`hexopt.trajopt.formulation.samples`.
+            them at the knots only. Default 1 (the interval end, where the acceleration jumps):
+            every shipped problem converges and verifies on the dense trajectory with it, and a
+            solve took 0.72 of the CPU time of 2 (``hexopt bench trajopt``, lever
+            ``compiled:exact:dynamics_samples=2``). See
+            :mod:`hexopt.trajopt.formulation.samples`.
         step_height_fraction: Fraction of the plan's step height the mid-swing foot must reach
             above the higher of lift-off and touch-down, in [0, 1].
         rest_at_ends: Start at rest (v = 0) and end at rest (v = a = 0).
@@ -185,7 +189,7 @@ class TrajoptOptions:
     clearance_ramp: float = 0.25
     clearance_margin: float = 0.005
     swing_samples: int = 2
-    dynamics_samples: int = 2
+    dynamics_samples: int = 1
     edge_aware_clearance: bool = False
     step_height_fraction: float = 0.8
     rest_at_ends: bool = True

@@ -37,7 +37,8 @@ DEFAULT_LEVERS = (
     "sx:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
     "compiled:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
     "compiled:exact:dynamics_samples=0,"
-    "compiled:exact,compiled:gauss_newton,compiled:limited_memory"
+    "compiled:exact,compiled:exact:dynamics_samples=2,compiled:gauss_newton,"
+    "compiled:limited_memory"
 )
 #: Quoted from issue #13 (measured by another engineer on this machine kind; not run here).
 PEER_REFERENCE = {
@@ -185,7 +186,7 @@ def _in_subprocess(name: str, lever: str, plan: Any, terrain: Any, args: Any) ->
 
 
 MEDIAN_KEYS = ("solve_s", "solve_cpu_s", "function_s", "function_cpu_s", "solver_s",
-               "solver_cpu_s", "iterations")  # fmt: skip
+               "solver_cpu_s", "iterations", "setup_s")  # fmt: skip
 
 
 def _lever_summary(lever: str, runs: list[dict]) -> dict:
@@ -211,14 +212,15 @@ def _ratios(levers: list[dict]) -> list[dict]:
 
 
 def _print_table(levers: list[dict], ratios: list[dict], knots: int) -> None:
-    print(f"{'lever':32s} {'iter':>5s} {'solve s':>8s} {'cpu s':>7s} {'fn cpu':>7s} "
-          f"{'solver cpu':>10s} {'cpu ratio':>9s} ok", file=sys.stderr)  # fmt: skip
+    print(f"{'lever':32s} {'iter':>5s} {'setup s':>7s} {'solve s':>8s} {'cpu s':>7s} "
+          f"{'fn cpu':>7s} {'solver cpu':>10s} {'cpu ratio':>9s} ok", file=sys.stderr)  # fmt: skip
     for lever, ratio in zip(levers, ratios, strict=True):
         if "solve_s_median" not in lever:
             print(f"{lever['lever']:32s} no result: {lever['runs'][0]}", file=sys.stderr)
             continue
         print(f"{lever['lever']:32s} {lever['iterations_median']:5.0f} "
-              f"{lever['solve_s_median']:8.2f} {lever['solve_cpu_s_median']:7.2f} "
+              f"{lever['setup_s_median']:7.2f} {lever['solve_s_median']:8.2f} "
+              f"{lever['solve_cpu_s_median']:7.2f} "
               f"{lever['function_cpu_s_median']:7.2f} {lever['solver_cpu_s_median']:10.2f} "
               f"{ratio.get('solve_cpu_s', float('nan')):9.3f} "
               f"{lever['all_converged_and_verified']}", file=sys.stderr)  # fmt: skip
