@@ -105,7 +105,7 @@ def make_solver(
     scale = _variable_scale(nlp, options, backend.capabilities_for(options).variable_scaling)
     if scale is not None:
         nlp = scaled_nlp(nlp, scale)
-    settings = {"expand": expands_graph(nlp, options), "print_time": False}
+    settings: dict[str, Any] = {"expand": expands_graph(nlp, options), "print_time": False}
     settings |= backend.settings(nlp, options)
     callback = None
     if backend.capabilities_for(options).iteration_callback:
