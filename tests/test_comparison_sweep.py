@@ -63,9 +63,7 @@ def test_a_sweep_writes_every_file_and_a_rerun_resumes(tmp_path):
         assert peer.converged and peer.verified, peer
         assert peer.plan_id == ipopt.plan_id  # the same footstep plan
     hpipm = records["sqpmethod-hpipm"]
-    assert hpipm.status == "converged" or (
-        hpipm.status in ("unavailable", "refused") and hpipm.note
-    )
+    assert hpipm.status == "converged" or (hpipm.status != "crashed" and hpipm.note)
     assert ipopt.solve_cpu_s > 0 and ipopt.cpu_s > ipopt.solve_cpu_s
     for name in ("results.csv", "profiles.png", "summary.md"):
         assert (tmp_path / "out" / name).is_file()

@@ -72,20 +72,59 @@ def test_stagewise_backend_gets_no_cost_coupling_knots():
     assert rates[0] > 0.0 and rates[1] == 0.0
 
 
-@pytest.mark.solvers
-def test_hpipm_refusal_is_one_clear_error():
-    """sqpmethod/hpipm gets the stage structure, but CasADi's HPIPM wants a terminal stage
-    without controls: make_solver raises SolverSetupError naming the failed check (no crash)."""
+def _one_step_problem(options: TrajoptOptions):
     from hexopt.robot import load_robot
     from hexopt.terrain.registry import make_terrain
     from hexopt.trajopt.optimize import prepare_problem
-    from hexopt.trajopt.solvers import SolverSetupError, make_solver
     from hexopt.trajopt.standard_plans import tripod_walk_plan
 
     robot = load_robot("snake_monster")
     terrain = make_terrain("flat", length=1.5, width=1.0)
     plan = tripod_walk_plan(robot, terrain, 1, 0.06)
+    return prepare_problem(plan, terrain, robot, options)
+
+
+@pytest.mark.solvers
+def test_hpipm_layout_keeps_the_last_knots_controls():
+    """sqpmethod/hpipm's stage layout covers every variable and row once, with an empty
+    terminal stage after the last knot (CasADi's HPIPM lays out nu[N] = 0), and CasADi's
+    HPIPM interface accepts it."""
+    from hexopt.trajopt.backends.sqpmethod_ import hpipm_structure
+    from hexopt.trajopt.solvers import make_solver
+
     options = TrajoptOptions(solver="sqpmethod", qp_solver="hpipm", knots_per_phase=2)
-    prepared = prepare_problem(plan, terrain, robot, options)
-    with pytest.raises(SolverSetupError, match="sqpmethod/hpipm cannot take this NLP"):
-        make_solver(prepared.nlp, options)
+    nlp = _one_step_problem(options).nlp
+    layout = hpipm_structure(nlp)
+    n = len(nlp.path_rows)
+    assert layout["N"] == n and layout["nx"][-1] == layout["nu"][-1] == layout["ng"][-1] == 0
+    assert layout["nu"][n - 1] == nlp.stage_size - 2 * nlp.nv > 0
+    assert sum(layout["nx"]) + sum(layout["nu"]) == nlp.w0.size
+    assert sum(layout["nx"][1:]) + sum(layout["ng"]) == nlp.lbg.size
+    solver, _ = make_solver(nlp, options)
+    assert solver.hexopt_name == "sqpmethod/hpipm"
+
+
+@pytest.mark.slow
+@pytest.mark.solvers
+def test_hpipm_sqp_stays_at_ipopts_optimum():
+    """Started at IPOPT's optimum of the same (stage-wise) one-step NLP, sqpmethod/hpipm's QP
+    steps keep the point feasible and near it: HPIPM gets the right blocks (a wrong stage
+    layout or multiplier map would move it off)."""
+    from dataclasses import replace
+
+    from hexopt.trajopt.solvers import make_solver, run_solver
+
+    options = TrajoptOptions(solver="sqpmethod", qp_solver="hpipm", knots_per_phase=4,
+                             max_iter=5)  # fmt: skip
+    nlp = _one_step_problem(options).nlp
+    ipopt = options.with_(solver="ipopt", max_iter=300)
+    out = run_solver(make_solver(nlp, ipopt)[0], nlp, ipopt)
+    assert out.success, out.status
+    at_optimum = replace(nlp, w0=out.w)
+    sqp = run_solver(make_solver(at_optimum, options)[0], at_optimum, options)
+    import casadi as ca
+
+    g = np.asarray(ca.Function("g", [nlp.nlp["x"]], [nlp.nlp["g"]])(sqp.w)).ravel()
+    assert np.maximum(np.maximum(nlp.lbg - g, g - nlp.ubg), 0.0).max() < 1e-8
+    assert np.abs(sqp.w - out.w).max() < 1e-3
+    assert abs(sqp.objective - out.objective) < 1e-6 * max(1.0, abs(out.objective))

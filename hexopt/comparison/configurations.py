@@ -82,9 +82,12 @@ def _hpipm() -> SolverConfiguration:
             "adapter passes it the stage structure)"
         )
     overrides = {"solver": "sqpmethod", "qp_solver": "hpipm"} if not reason else {}
+    # capped like the other SQP runs: from the initial guess its QPs are not solved (see
+    # hexopt.trajopt.backends.sqpmethod_)
     return SolverConfiguration(
-        "sqpmethod-hpipm", "casadi", overrides, "SQP, HPIPM QPs (structure-exploiting IPM)", reason
-    )
+        "sqpmethod-hpipm", "casadi", overrides, "SQP, HPIPM QPs (structure-exploiting IPM)",
+        reason, cpu_limit_s=30.0,
+    )  # fmt: skip
 
 
 def all_configurations() -> dict[str, SolverConfiguration]:

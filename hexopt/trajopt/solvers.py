@@ -95,8 +95,7 @@ def make_solver(
 
     Raises:
         SolverNotFoundError: the back-end (or the QP solver of sqpmethod) is not available.
-        SolverSetupError: the back-end refuses the NLP (sqpmethod/hpipm: a terminal stage with
-            controls, see :mod:`hexopt.trajopt.backends.sqpmethod_`).
+        SolverSetupError: the back-end refuses the NLP's structure (CasADi's message).
 
     """
     backend = backend_for(options)

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 DESCRIPTION = "whole-body NLP: 8-step Snake Monster tripod walk on rough terrain, levers, solvers"
-SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp")
+SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp", "sqpmethod/hpipm")
 #: The first is the baseline: the NLP before issue #13 (SX kernels, unscaled variables,
 #: OpenBLAS's own threads, limits at the knots only).
 DEFAULT_LEVERS = (

@@ -2,15 +2,16 @@
 
 ``qpoases`` (dense active set: slow at this size), ``osqp`` (first order: its inexact QP
 solutions keep SQP from converging) or ``hpipm`` (structure-exploiting interior point, the
-OCS2 route: given the stage structure like fatrop, and a stage-wise Hessian; CasADi's HPIPM
-interface then accepts the Jacobian and Hessian blocks but wants a terminal stage without
-controls, where this transcription's last knot has accelerations and forces, so its set-up
-stops with "total.nnz() == nx_" failed: the interface lays HPIPM's variables out with
-``nu[N] = 0`` whatever ``nu`` says, leaving the last knot's ``[a, f]`` without a place;
-reordering the variables cannot help, since the last knot's dynamics rows use both its state
-and those). sqpmethod
-differentiates the NLP graph itself: its Hessian is the full symmetric one, where the structured
-``hess_lag`` is an upper triangle.
+OCS2 route). sqpmethod differentiates the NLP graph itself: its Hessian is the full symmetric
+one, where the structured ``hess_lag`` is an upper triangle.
+
+HPIPM gets the stage structure like fatrop, and a stage-wise Hessian. CasADi's HPIPM interface
+lays HPIPM's variables out with ``nu[N] = 0`` whatever ``nu`` says (a terminal stage without
+controls), where this transcription's last knot has accelerations and forces. The layout given
+here is therefore one stage longer than the knots: stage ``k < n`` is knot ``k`` (state
+``[δ, v]``, controls ``[a, f, g]``, the last knot's dynamics rows among its path rows), and a
+terminal stage ``n`` with ``nx = nu = ng = 0`` that no gap row reaches. The NLP is unchanged
+(IPOPT and fatrop see the same one).
 """
 
 from __future__ import annotations
@@ -58,10 +59,8 @@ class SqpmethodBackend(Backend):
                          "polishing": True, "adaptive_rho": True},
                 "warm_start_primal": True,
             }  # fmt: skip
-        else:  # hpipm: the OCP stage structure (as for fatrop; its auto-detection fails here)
-            n, nv = len(nlp.path_rows), nlp.nv
-            qp |= {"N": n - 1, "nx": [2 * nv] * n, "nu": [nlp.stage_size - 2 * nv] * n,
-                   "ng": list(nlp.path_rows)}  # fmt: skip
+        else:  # hpipm: the knots' stage structure and an empty terminal stage (see above)
+            qp |= hpipm_structure(nlp)
         return {
             "qpsol": options.qp_solver,
             "qpsol_options": qp,
@@ -74,3 +73,18 @@ class SqpmethodBackend(Backend):
             "print_status": options.print_level > 0,
             "error_on_fail": False,
         }
+
+
+def hpipm_structure(nlp: Any) -> dict[str, Any]:
+    """``N``, ``nx``, ``nu``, ``ng`` of the knots plus an empty terminal stage.
+
+    Knot ``k`` is stage ``k`` (``nx = 2 nv``, ``nu = stage_size - 2 nv``, ``ng`` its path
+    rows); stage ``n`` has no variables and no rows, so the last knot keeps its controls.
+    """
+    n, nv = len(nlp.path_rows), nlp.nv
+    return {
+        "N": n,
+        "nx": [2 * nv] * n + [0],
+        "nu": [nlp.stage_size - 2 * nv] * n + [0],
+        "ng": [*nlp.path_rows, 0],
+    }
