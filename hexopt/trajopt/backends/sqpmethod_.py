@@ -12,6 +12,22 @@ here is therefore one stage longer than the knots: stage ``k < n`` is knot ``k``
 ``[δ, v]``, controls ``[a, f, g]``, the last knot's dynamics rows among its path rows), and a
 terminal stage ``n`` with ``nx = nu = ng = 0`` that no gap row reaches. The NLP is unchanged
 (IPOPT and fatrop see the same one).
+
+Where it stops (measured; machine shared, 2 cores): started at IPOPT's optimum of the one-step
+walk it stays there (primal infeasibility 1e-16, the point moved by 2e-5 in 20 iterations):
+HPIPM gets the right blocks. From the initial guess it does not converge: on the 8-step bench
+(``hexopt bench trajopt --solvers sqpmethod/hpipm``, 33 knots) 30 SQP iterations in 165 s
+(92 s CPU, of which 4 s in the NLP functions) end at the iteration limit, the trajectory failing
+verification; on the one-step walk the primal infeasibility stalls at 1.0e-5 with the dual
+infeasibility at 1e11–1e13 and the line search failing. HPIPM's QPs are not solved there:
+CasADi's interface passes the path equalities as two-sided inequalities ``lg = ug`` and every
+variable as a box (infinite bounds replaced by 1e8), without HPIPM's equality mask. On the QP
+of the one-step walk at the guess (cost Hessian + 1e-6 I, the linearised constraints) HPIPM
+stops at its iteration limit (status 1 after 100 iterations, rows still violated by 0.55;
+``mu0 = 1e3`` reaches a feasible point, still at the limit), where OSQP gets within 3e-5 of
+feasibility (so the QP is not infeasible). sqpmethod's ``elastic_mode`` adds slack variables
+that break the stage layout (CasADi: "sum(nx)+sum(nu) = must equal total size of variables
+(2292)").
 """
 
 from __future__ import annotations
