@@ -164,12 +164,22 @@ def test_rough_terrain_walk_passes_every_check(tmp_path, robot, name):
 @pytest.mark.slow
 @pytest.mark.solvers
 def test_fatrop_solves_a_flat_step(robot, flat):
-    """fatrop solves a one-step flat walk (force-rate term dropped) and its trajectory verifies.
-
-    (One step: on the two-step walk fatrop 3.x has been seen not to return within minutes.)
-    """
+    """fatrop solves a one-step flat walk (force-rate term dropped) and its trajectory verifies."""
     plan = tripod_walk_plan(robot, flat, n_steps=1, step_length=0.06)
     result = optimize_plan(plan, flat, robot, FAST.with_(solver="fatrop", diagnose=False))
+    assert result.converged, result.summary()
+    assert verify_trajectory(result.trajectory, robot=robot).passed
+
+
+@pytest.mark.slow
+@pytest.mark.solvers
+def test_fatrop_solves_a_two_step_walk_with_the_stance_band(robot, flat):
+    """With stance positions as a ±0.1 mm band (fatrop's declared need), fatrop converges on
+    the two-step flat walk within 150 iterations and the trajectory verifies (as equalities
+    its regularisation ran away there: see hexopt.trajopt.backends.fatrop_)."""
+    plan = tripod_walk_plan(robot, flat, n_steps=2, step_length=0.06)
+    options = FAST.with_(solver="fatrop", diagnose=False, max_iter=150)
+    result = optimize_plan(plan, flat, robot, options)
     assert result.converged, result.summary()
     assert verify_trajectory(result.trajectory, robot=robot).passed
 

@@ -84,6 +84,24 @@ def _one_step_problem(options: TrajoptOptions):
     return prepare_problem(plan, terrain, robot, options)
 
 
+def test_stance_positions_are_equalities_except_for_a_backend_needing_a_band():
+    """IPOPT gets stance positions as equalities (the NLP before this option); fatrop, which
+    declares a stance band, gets ±band inequality rows about the same footholds."""
+    from hexopt.trajopt.backends.fatrop_ import STANCE_BAND
+
+    widths = {}
+    for solver in ("ipopt", "fatrop"):
+        nlp = _one_step_problem(TrajoptOptions(solver=solver, knots_per_phase=2)).nlp
+        stance = [i for i, r in enumerate(nlp.rows) if r.block == "stance_position"]
+        assert stance
+        widths[solver] = nlp.ubg[stance] - nlp.lbg[stance]
+        centres = (nlp.ubg[stance] + nlp.lbg[stance]) / 2
+        widths[f"{solver} centres"] = centres
+    assert np.all(widths["ipopt"] == 0.0)
+    np.testing.assert_allclose(widths["fatrop"], 2 * STANCE_BAND, rtol=1e-9)
+    np.testing.assert_allclose(widths["fatrop centres"], widths["ipopt centres"], atol=1e-12)
+
+
 @pytest.mark.solvers
 def test_hpipm_layout_keeps_the_last_knots_controls():
     """sqpmethod/hpipm's stage layout covers every variable and row once, with an empty

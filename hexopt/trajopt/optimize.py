@@ -174,7 +174,10 @@ def prepare_problem(
 
         twin = SymbolicTwin(robot)
     mu = plan.mu if options.mu is None else options.mu
-    stagewise = backend_for(options).capabilities_for(options).stagewise_hessian
+    needs = backend_for(options).capabilities_for(options)
+    if needs.stance_band > options.stance_position_tolerance:
+        options = options.with_(stance_position_tolerance=needs.stance_band)
+    stagewise = needs.stagewise_hessian
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start
     return PreparedProblem(schedule, guess, nlp, mu, plan.robot, times)

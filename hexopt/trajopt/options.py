@@ -136,6 +136,10 @@ class TrajoptOptions:
         step_height_fraction: Fraction of the plan's step height the mid-swing foot must reach
             above the higher of lift-off and touch-down, in [0, 1].
         rest_at_ends: Start at rest (v = 0) and end at rest (v = a = 0).
+        stance_position_tolerance: Half-width [m] of the band about its foothold a stance
+            foot must stay in at every knot, >= 0; 0 (default) makes the rows equalities. A
+            back-end that cannot take equality rows on the state alone (fatrop) raises it to
+            what it declares (:class:`~hexopt.trajopt.backends.Capabilities`).
         tau_scale: Factor on the URDF effort limits (< 1 tightens them), > 0.
         velocity_scale: Factor on the URDF joint velocity limits, > 0.
         weights: Cost weights.
@@ -185,6 +189,7 @@ class TrajoptOptions:
     edge_aware_clearance: bool = False
     step_height_fraction: float = 0.8
     rest_at_ends: bool = True
+    stance_position_tolerance: float = 0.0
     tau_scale: float = 1.0
     velocity_scale: float = 1.0
     weights: CostWeights = field(default_factory=CostWeights)
@@ -221,6 +226,7 @@ class TrajoptOptions:
         _nonnegative("min_normal_force", self.min_normal_force)
         _nonnegative("clearance", self.clearance)
         _nonnegative("clearance_margin", self.clearance_margin)
+        _nonnegative("stance_position_tolerance", self.stance_position_tolerance)
         _positive("tau_scale", self.tau_scale)
         _positive("velocity_scale", self.velocity_scale)
         _positive("tolerance", self.tolerance)
@@ -320,6 +326,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "edge_aware_clearance": (bool,),
     "step_height_fraction": (int, float),
     "rest_at_ends": (bool,),
+    "stance_position_tolerance": (int, float),
     "tau_scale": (int, float),
     "velocity_scale": (int, float),
     "weights": (CostWeights,),

@@ -23,6 +23,9 @@ class Capabilities:
         variable_scaling: Can work on scaled variables (:mod:`hexopt.trajopt.scaling`); a
             back-end given the stage structure cannot (its gap rows must keep an identity
             block on the next knot's state).
+        stance_band: Smallest ``stance_position_tolerance`` [m] the back-end needs: > 0 for
+            one that cannot take equality rows on a knot's state alone (fatrop); the
+            transcription for it uses at least this band.
 
     """
 
@@ -30,6 +33,7 @@ class Capabilities:
     iteration_callback: bool
     stagewise_hessian: bool
     variable_scaling: bool = False
+    stance_band: float = 0.0
 
 
 class Backend(ABC):

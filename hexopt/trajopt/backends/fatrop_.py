@@ -7,30 +7,27 @@ itself (CasADi AD): CasADi 3.8's fatrop interface rejects ``grad_f``/``jac_g``/`
 compiled kernels do not reach it. It needs a stage-wise Hessian, and works on the unscaled
 variables (its gap rows must keep the identity on the next state).
 
-Where it stops (measured; machine shared, 2 cores). The layout passes CasADi's structure check
-(gap rows ``[I]`` on the next state, no path row reaching another stage), and every stage's
-equality rows (path equalities plus the variables fixed by equal bounds, which the interface
-turns into equalities) have full rank; but many of them involve the state only — rank in the
-controls 15 of 24–57 equality rows per stage, 30 of 72 at the last knot (rest: ``v = a = 0``,
-stance feet fixed) — and the dynamics pass only ``a`` on to the next state (forces do not), so
-fatrop's Riccati recursion must push those rows back through ``a``, stage after stage.
+With stance positions as equalities (``stance_position_tolerance = 0``) it does not converge.
+Those rows involve a knot's state only — rank in the controls 15 of 24–57 equality rows per
+stage, 30 of 72 at the last knot — and the dynamics pass only ``a`` on to the next state
+(forces do not), so fatrop's Riccati recursion must push them back through ``a``, stage after
+stage (measured; machine shared, 2 cores):
 
-* 8-step bench (``hexopt bench trajopt --solvers fatrop``, 33 knots, ``nx = 48``,
-  ``nu = 78``): no result within 240 s; the log stops after iteration 0. gdb: fatrop 1.1.8 is
-  inside one ``IpSearchDirImpl::compute_search_dir`` of iteration 1, calling
-  ``AugSystemSolver::solve`` (the stage-wise factorisation; its LUs are small, 108 × 127 of
-  which 78 pivots in the controls) about 2000 times in 15 s: the linear solver keeps reporting
-  the system indefinite or not of full rank, and that loop has no limit on the
-  regularisation (IPOPT stops at ``delta_w_max``). ``delta_c_stripe = 1`` (vs 1e-2) does not
-  end it. ``max_iter`` cannot stop it either: the run must be killed (the bench does).
-* 2-step flat walk, 4 knot intervals a phase (9 knots), from the initial guess: regularisation
-  ``lg(rg)`` 2.0 at iteration 1, 11.3 by iteration 36, tiny steps, then restoration.
-* Same NLP started at IPOPT's optimum (IPOPT: 30 iterations): fatrop runs normally
-  (``lg(rg)`` down to −4.5, primal infeasibility 1.6e-6 after 21 iterations, the barrier at
-  ``mu_init = 0.1`` moving it off the optimum meanwhile): the stage layout is right; what fails
-  is the start, where the Hessian is far from convex on the controls left free by the pushed
-  rows, which fatrop cannot scale (IPOPT works on scaled variables).
-* A one-step walk converges (``tests/test_trajopt.py``).
+* 8-step bench (33 knots, ``nx = 48``, ``nu = 78``): no result within 240 s; the log stops
+  after iteration 0. gdb: fatrop 1.1.8 is inside one ``IpSearchDirImpl::compute_search_dir``
+  of iteration 1, calling ``AugSystemSolver::solve`` (the stage-wise factorisation; its LUs
+  are small, 108 × 127 with 78 pivots in the controls) about 2000 times in 15 s: the linear
+  solver keeps reporting the system indefinite or rank deficient, and that loop has no limit
+  on the regularisation (IPOPT stops at ``delta_w_max``); ``max_iter`` cannot stop it, and
+  neither ``delta_c_stripe = 1`` nor dropping ``rest_at_ends`` ends it.
+* 2-step flat walk, 4 knot intervals a phase (9 knots): regularisation ``lg(rg)`` 2.0 at
+  iteration 1, 11.3 by iteration 36, then restoration; started at IPOPT's optimum it runs
+  normally (``lg(rg)`` down to −4.5).
+
+So fatrop gets the stance positions as a band of ±``STANCE_BAND`` about the footholds
+(:attr:`Capabilities.stance_band`; inequality rows go to its barrier, not its recursion): the
+2-step walk then converges in 75 iterations (9.6 s) and verifies, the 8-step bench in 92
+iterations (39 s of solve) and verifies. IPOPT keeps the equalities (the option's default).
 """
 
 from __future__ import annotations
@@ -40,6 +37,9 @@ from typing import Any
 from hexopt.trajopt.backends.backend import Backend, Capabilities
 from hexopt.trajopt.options import TrajoptOptions
 
+#: Stance feet within ±0.1 mm of their footholds [m]: inequality rows, which fatrop takes.
+STANCE_BAND = 1e-4
+
 
 class FatropBackend(Backend):
     """fatrop on the stage structure ``nx = 2 nv``, ``nu = nv + 3 nf`` per knot."""
@@ -47,7 +47,10 @@ class FatropBackend(Backend):
     name = "fatrop"
     plugin = "fatrop"
     capabilities = Capabilities(
-        custom_derivatives=False, iteration_callback=False, stagewise_hessian=True
+        custom_derivatives=False,
+        iteration_callback=False,
+        stagewise_hessian=True,
+        stance_band=STANCE_BAND,
     )
 
     def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:

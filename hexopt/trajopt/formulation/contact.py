@@ -25,7 +25,12 @@ AXES = "xyz"
 
 
 class StancePosition(Constraint):
-    """Stance feet at their footholds [m] at every knot they are down."""
+    """Stance feet at their footholds [m] at every knot they are down.
+
+    Equalities, or a band of ``stance_position_tolerance`` about the foothold when that is
+    positive (these rows involve the knot's state only; fatrop's Riccati recursion cannot
+    eliminate them as equalities, see :mod:`hexopt.trajopt.backends.fatrop_`).
+    """
 
     name = "stance_position"
     unit = "m"
@@ -41,12 +46,13 @@ class StancePosition(Constraint):
     def bounds(self, data: ProblemData, k: int) -> list[RowBound]:
         """Equal to the foothold for feet in contact."""
         s = data.schedule
+        band = data.options.stance_position_tolerance
         out = []
         for i, leg in enumerate(data.robot.leg_names):
             if s.contact[k, i]:
                 for c in range(3):
                     hold = float(s.footholds[k, i, c])
-                    out.append(RowBound(3 * i + c, hold, hold, f"{leg} {AXES[c]}"))
+                    out.append(RowBound(3 * i + c, hold - band, hold + band, f"{leg} {AXES[c]}"))
         return out
 
 
