@@ -11,9 +11,11 @@ default, the ``hessian`` option choosing exact, Gauss–Newton or limited-memory
 derivatives; its values f and g come from the SX graph), works on scaled variables
 (:mod:`hexopt.trajopt.scaling`) and converges; fatrop
 gets CasADi's own derivatives (it accepts no custom ``hess_lag``), a manual stage structure
-(``nx = 2 nv``, ``nu = nv + 3 nf`` per knot) and no force-rate cost (it couples two stages);
-sqpmethod runs on the same problem but qpOASES is slow at this size (dense active-set) and the
-OSQP variant does not converge (the regularised QPs are solved too inexactly); both report
+(``nx = 2 nv``, ``nu`` the rest of a knot), no force-rate cost (it couples two stages) and the
+stance positions as a ±0.1 mm band (it cannot take equality rows on the state alone), and
+converges; sqpmethod runs on the same problem but qpOASES is slow at this size (dense
+active-set), the OSQP variant does not converge (the regularised QPs are solved too inexactly)
+and HPIPM, given the stage structure, does not solve its QPs from the initial guess; all report
 their status, never a false success.
 """
 
