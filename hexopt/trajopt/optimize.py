@@ -252,11 +252,20 @@ def optimize_plan(
         on_iteration: Called with the iteration count after every solver iteration (IPOPT,
             sqpmethod), e.g. to drive a progress bar.
 
+    With ``options.window_phases > 0`` the plan is solved in receding-horizon windows
+    (:func:`hexopt.trajopt.receding.optimize_receding`; the result is a ``RecedingResult``).
+
     Raises:
         ConfigError: the plan's legs are not the robot's.
         SolverNotFoundError: the requested back-end is not available.
     """
     options = options or TrajoptOptions()
+    if options.receding is not None:  # overlapping windows, stitched (hexopt.trajopt.receding)
+        from hexopt.trajopt.receding import optimize_receding
+
+        return optimize_receding(
+            plan, terrain, robot, options, twin=twin, on_iteration=on_iteration
+        )
     prepared = prepare_problem(plan, terrain, robot, options, twin=twin)
     solver, setup = make_solver(prepared.nlp, options, on_iteration)
     out = run_solver(solver, prepared.nlp, options, setup)

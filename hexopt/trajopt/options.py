@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from hexopt.errors import ConfigError, ProblemFileError
+from hexopt.trajopt.windows import RecedingConfig
 
 SOLVERS = ("ipopt", "fatrop", "sqpmethod")
 QP_SOLVERS = ("qpoases", "osqp", "hpipm")
@@ -160,6 +161,11 @@ class TrajoptOptions:
         variable_scales: Typical sizes of the variables (a ``[trajopt.variable_scales]``
             table: ``configuration`` [m, rad], ``velocity`` [m/s], ``acceleration`` [m/s²],
             ``force`` [m·g]).
+        window_phases: Solve the plan in overlapping receding-horizon windows of this many
+            phases, warm-started one from the other and stitched into one trajectory
+            (:mod:`hexopt.trajopt.receding`); 0 (default): one NLP over the whole plan.
+        overlap_phases: Phases consecutive windows share (with ``window_phases``), in
+            ``[1, window_phases - 1]``: solved by both, kept from the later one.
         diagnose: After a failed solve, re-solve with the limits made elastic to name the limits
             that cannot be met (:mod:`hexopt.trajopt.diagnosis`).
         print_level: Solver verbosity (0 silent).
@@ -197,6 +203,8 @@ class TrajoptOptions:
     hessian: str = "exact"
     variable_scaling: bool = True
     variable_scales: VariableScales = field(default_factory=VariableScales)
+    window_phases: int = 0
+    overlap_phases: int = 2
     diagnose: bool = True
     print_level: int = 0
 
@@ -216,6 +224,8 @@ class TrajoptOptions:
         _at_least("max_iter", self.max_iter, 1)
         _at_least("print_level", self.print_level, 0)
         _at_least("linear_solver_threads", self.linear_solver_threads, 0)
+        _at_least("window_phases", self.window_phases, 0)
+        _ = self.receding  # validates window_phases and overlap_phases together
         if self.mu is not None:
             _positive("mu", self.mu)
         _nonnegative("min_normal_force", self.min_normal_force)
@@ -233,6 +243,17 @@ class TrajoptOptions:
             raise ConfigError(
                 "step_height_fraction", self.step_height_fraction, "must be in [0, 1]"
             )
+
+    @property
+    def receding(self) -> RecedingConfig | None:
+        """The receding-horizon windows asked (``window_phases > 0``), else None.
+
+        Raises:
+            ConfigError: ``window_phases`` or ``overlap_phases`` out of range.
+        """
+        if self.window_phases == 0:
+            return None
+        return RecedingConfig(self.window_phases, self.overlap_phases)
 
     def with_(self, **changes: Any) -> TrajoptOptions:
         """Return a copy with some fields changed (validated again)."""
@@ -332,6 +353,8 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "hessian": (str,),
     "variable_scaling": (bool,),
     "variable_scales": (VariableScales,),
+    "window_phases": (int,),
+    "overlap_phases": (int,),
     "diagnose": (bool,),
     "print_level": (int,),
 }
