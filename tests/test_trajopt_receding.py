@@ -1,9 +1,12 @@
+import json
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
+from hexopt.cli import main
 from hexopt.errors import ConfigError
+from hexopt.io.terrain_file import save_terrain
 from hexopt.pipeline.trajectory import REJECTED_NAME, optimize_and_verify, verify_result
 from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
@@ -114,3 +117,34 @@ def test_receding_without_windows_is_one_config_error(robot, flat, plan):
     with pytest.raises(ConfigError) as info:
         optimize_receding(plan, flat, robot, TrajoptOptions(knots_per_phase=4))
     assert info.value.field == "window_phases"
+
+
+def _saved_plan(tmp_path, plan, flat):
+    save_terrain(flat, tmp_path / "terrain.npz")
+    replace(plan, terrain="terrain.npz").save(tmp_path / "plan.json")
+    return str(tmp_path / "plan.json")
+
+
+def test_cli_bad_window_flags_are_one_clear_error_and_write_nothing(tmp_path, plan, flat, capsys):
+    """`hexopt optimize --window-phases 4 --overlap-phases 4` exits non-zero with one error line
+    naming the option, no traceback, and creates no output folder."""
+    out = tmp_path / "out"
+    code = main(["optimize", _saved_plan(tmp_path, plan, flat), "--out", str(out),
+                 "--window-phases", "4", "--overlap-phases", "4"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code != 0 and not out.exists()
+    assert "overlap_phases" in err and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_cli_optimize_in_windows_reports_every_window(tmp_path, plan, flat, capsys):
+    """`hexopt optimize --window-phases 3 --overlap-phases 1` writes a verified trajectory.npz;
+    its report lists both windows and the seam; the summary prints a line per window."""
+    out = tmp_path / "out"
+    flags = ["--knots-per-phase", "4", "--window-phases", "3", "--overlap-phases", "1"]
+    code = main(["optimize", _saved_plan(tmp_path, plan, flat), "--out", str(out), *flags])
+    assert code == 0
+    assert "window 1/2" in capsys.readouterr().out
+    report = json.loads((out / "report.json").read_text())
+    assert report["passed"] and len(report["solver"]["windows"]) == 2
+    assert [s["passed"] for s in report["solver"]["seams"]] == [True]

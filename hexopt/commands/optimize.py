@@ -40,6 +40,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--tau-scale", type=float, metavar="S", help="factor on the URDF torque limits"
     )
     parser.add_argument(
+        "--window-phases",
+        type=int,
+        metavar="N",
+        help="solve in overlapping receding-horizon windows of N phases, stitched (0: one NLP)",
+    )
+    parser.add_argument(
+        "--overlap-phases", type=int, metavar="N", help="phases consecutive windows share (2)"
+    )
+    parser.add_argument(
         "--no-diagnose",
         action="store_true",
         help="skip the elastic re-solve that names the limits a failed solve cannot meet",
@@ -57,6 +66,8 @@ def _options(args: argparse.Namespace):  # noqa: ANN202 - TrajoptOptions, import
         "knots_per_phase": args.knots_per_phase,
         "max_iter": args.max_iter,
         "tau_scale": args.tau_scale,
+        "window_phases": args.window_phases,
+        "overlap_phases": args.overlap_phases,
         "print_level": 5 if args.verbose else None,
         "diagnose": False if args.no_diagnose else None,
     }

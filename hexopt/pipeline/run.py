@@ -79,6 +79,7 @@ def run_pipeline(
         if replay:
             check_replay_possible(terrain, plan)
     limit = problem.trajopt.max_iter
+    window = [""]  # with receding-horizon windows: the last solved window, for the progress line
 
     def stage(name: str) -> AbstractContextManager[dict[str, str]]:
         return clock.stage(name, tick=True)
@@ -89,7 +90,8 @@ def run_pipeline(
         robot,
         problem.trajopt,
         problem_file=problem.path,
-        on_iteration=lambda k: clock.show(f"iteration {k} (limit {limit})"),
+        on_iteration=lambda k: clock.show(f"{window[0]}iteration {k} (limit {limit})"),
+        on_window=lambda line: window.__setitem__(0, line.split(" (")[0] + " done; "),
         stage=stage,
     )
     replayed = None

@@ -110,6 +110,7 @@ def optimize_and_verify(
     problem_file: str | Path | None = None,
     twin: Any = None,
     on_iteration: Callable[[int], None] | None = None,
+    on_window: Callable[[str], None] | None = None,
     stage: Callable[[str], AbstractContextManager[dict[str, str]]] | None = None,
 ) -> TrajectoryOutcome:
     """Optimise ``plan``, then verify the trajectory from the bytes of its file.
@@ -122,6 +123,8 @@ def optimize_and_verify(
         problem_file: The problem file the run solves (its hash goes into the trajectory).
         twin: The robot's symbolic twin, if already built.
         on_iteration: Called with the iteration count after every solver iteration.
+        on_window: With receding-horizon windows (``options.window_phases > 0``), called with
+            one line per solved window (its convergence and iterations).
         stage: Times a named stage (``stage("trajectory NLP")``, ``stage("verification")``):
             a context manager yielding a dict whose ``"note"`` it fills (a run's clock);
             default: untimed.
@@ -132,11 +135,23 @@ def optimize_and_verify(
     """
     # Imported here: CasADi, which the pipeline's other users (hexopt footsteps) never need.
     from hexopt.trajopt.optimize import optimize_plan
+    from hexopt.trajopt.receding import optimize_receding
 
     timed = stage or (lambda name: nullcontext({}))
     with timed("trajectory NLP") as note:
-        result = optimize_plan(plan, terrain, robot, options, twin=twin, on_iteration=on_iteration)
+        if options.receding is None:
+            result = optimize_plan(
+                plan, terrain, robot, options, twin=twin, on_iteration=on_iteration
+            )
+        else:  # windows, stitched into one trajectory (verified as one below)
+            show = on_window or (lambda line: None)
+            result = optimize_receding(
+                plan, terrain, robot, options, twin=twin, on_iteration=on_iteration,
+                on_window=lambda report, n: show(report.line(n)),
+            )  # fmt: skip
         note["note"] = f"{result.solver} {result.status}, {result.iterations} iterations"
+        if options.receding is not None:
+            note["note"] += f" in {len(getattr(result, 'windows', ()))} windows"
     with timed("verification") as note:
         outcome = verify_result(result, robot, options, problem_file=problem_file)
         failed = [check.name for check in outcome.verification.failed]
