@@ -93,12 +93,12 @@ def optimize_receding(
         plan.leg_names, tuple(robot.leg_names)
     )
     windows = split_windows(len(plan.phases), config, options.knots_per_phase)
+    schedule_time = time.perf_counter() - start
     if twin is None:
         from hexopt.robot import SymbolicTwin
 
         twin = SymbolicTwin(robot)
     mu = plan.mu if options.mu is None else options.mu
-    schedule_time = time.perf_counter() - start
     solved: list[SolvedWindow] = []
     for window in windows:
         previous = solved[-1] if solved else None
