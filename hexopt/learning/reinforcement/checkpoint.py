@@ -1,8 +1,9 @@
 """What an RL run has learned so far, and its checkpoint file (``DIR/checkpoint.npz``).
 
 The checkpoint holds the value's weights, the held-feet calibration of the learning loop, the
-landed feet's features and whether they held, the truth cells sampled from the training maps,
-the curve rows and the learning time, with the run's settings (:meth:`.LearnerConfig.key`):
+landed feet's features, whether they held and their per-foot returns, the truth cells sampled
+from the training maps, the curve rows and the learning time, with the run's settings
+(:meth:`.LearnerConfig.key`):
 a run started again with the same settings continues from it; other settings are refused.
 """
 
@@ -32,6 +33,7 @@ class LearnerState:
     offset: float = 0.0
     foot_features: list[NDArray[np.float64]] = field(default_factory=list)
     foot_held: list[bool] = field(default_factory=list)
+    foot_returns: list[float] = field(default_factory=list)
     truth_features: list[NDArray[np.float64]] = field(default_factory=list)
     truth_safe: list[bool] = field(default_factory=list)
     rows: list[dict[str, Any]] = field(default_factory=list)
@@ -53,6 +55,7 @@ def save_checkpoint(path: Path, key: dict[str, Any], state: LearnerState) -> Non
         calibration=np.array([state.scale, state.offset]),
         foot_features=feats,
         foot_held=np.asarray(state.foot_held, dtype=bool),
+        foot_returns=np.asarray(state.foot_returns, dtype=np.float64),
         truth_features=np.stack(state.truth_features) if state.truth_features else np.zeros((0, n)),
         truth_safe=np.asarray(state.truth_safe, dtype=bool),
         meta=np.array(
@@ -80,6 +83,7 @@ def load_checkpoint(path: Path, key: dict[str, Any], episodes: int) -> LearnerSt
                 float(data["calibration"][1]),
                 list(data["foot_features"]),
                 [bool(h) for h in data["foot_held"]],
+                [float(g) for g in data["foot_returns"]],
                 list(data["truth_features"]),
                 [bool(h) for h in data["truth_safe"]],
                 list(meta["rows"]),

@@ -13,7 +13,9 @@ expansion has no child (stuck), or after ``max_steps``.
 Besides the states and rewards, every landed swing foot is recorded with the features of its
 foothold and whether it **held** (stayed within ``hold_tolerance`` of where it was put down,
 slipped less than that and touches the ground): the data that scales the learned terrain value to a
-cost (:mod:`.extraction`).
+cost (:mod:`.extraction`), and its discounted per-foot return (:class:`~.rewards.FootCredit`:
+the foot's own slip, landing error and contact while it stands there, and falls): the targets
+of the ``"foot"`` credit (:mod:`.learner`).
 
 :class:`Episode` is stepped from outside (:meth:`Episode.command`, then
 :meth:`Episode.record`) so that many episodes run in lockstep with one vectorised
@@ -32,7 +34,7 @@ from hexopt.errors import PlanningError
 from hexopt.footsteps.candidates import foothold_candidates
 from hexopt.footsteps.options import PlannerOptions
 from hexopt.footsteps.search import FootstepSearch, Goal, SearchNode, SearchStats
-from hexopt.learning.reinforcement.rewards import RewardConfig
+from hexopt.learning.reinforcement.rewards import FootCredit, RewardConfig, foot_reward
 from hexopt.learning.reinforcement.value_function import LinearValue, state_vector
 from hexopt.sim.stepping import StepCommand, StepOutcome, SteppingEnv
 from hexopt.terrain.heightmap import HeightMap
@@ -83,6 +85,7 @@ class EpisodeRecord:
         rewards: ``[T]`` rewards of the steps into them.
         foot_features: ``[F, n]`` features of the footholds landed on.
         foot_held: ``[F]`` whether each held.
+        foot_credit: Per-foothold returns ``[F]`` (:class:`~.rewards.FootCredit`).
         success: Reached the goal (goal-directed) or survived ``max_steps`` (wander).
         fell: Whether it ended in a fall.
         end: ``"goal"``, ``"fall"``, ``"stuck"`` or ``"steps"``.
@@ -94,6 +97,7 @@ class EpisodeRecord:
     rewards: list[float] = field(default_factory=list)
     foot_features: list[NDArray[np.float64]] = field(default_factory=list)
     foot_held: list[bool] = field(default_factory=list)
+    foot_credit: FootCredit = field(default_factory=lambda: FootCredit(0.5))
     success: bool = False
     fell: bool = False
     end: str = ""
@@ -143,7 +147,7 @@ class Episode:
         self.use_goal = rewards.variant == "goal"
         x_end = terrain.extent[1] - 0.35
         self.goal = Goal(config.goal_x if self.use_goal else x_end, 0.0, config.goal_tolerance)
-        self.record_ = EpisodeRecord()
+        self.record_ = EpisodeRecord(foot_credit=FootCredit(rewards.gamma))
         self.done = False
         try:
             self.node: SearchNode = self.search.start_node(0.0, 0.0, 0.0, self.goal)
@@ -151,6 +155,7 @@ class Episode:
             self._finish("stuck", fell=False, success=False)
             return
         self.start_dist = self.node.dist
+        self.explorable = self._explorable()
         env.reset(self.node.body, self.node.feet)
         self._pending: SearchNode | None = None
 
@@ -166,13 +171,27 @@ class Episode:
         rec = self.record_
         rec.end, rec.fell, rec.success = end, fell, success
 
-    def _explore(self, child: SearchNode, swing: NDArray[np.bool_]) -> SearchNode:
-        """``child`` with swing feet moved to random nearby candidates (exploration).
+    def _explorable(self) -> NDArray[np.float64]:
+        """``[M, 3]`` every valid cell at least the search's map margin from the edge."""
+        valid = np.isfinite(self.features).all(axis=2)
+        border = max(1, int(np.ceil(LEARNER_PLANNER.map_margin / self.terrain.resolution)))
+        inner = np.zeros_like(valid)
+        inner[border:-border, border:-border] = True
+        iy, ix = np.nonzero(valid & inner)
+        x, y = self.terrain.position_of(iy, ix)
+        return np.stack([x, y, self.terrain.heights[iy, ix]], axis=1)
 
-        Each swing foot moves with probability ½ to a candidate cell within
-        ``explore_radius`` of its foothold — any cell, holes and edges included.
+    def _explore(self, child: SearchNode, swing: NDArray[np.bool_]) -> SearchNode:
+        """``child`` with swing feet moved to random nearby cells (exploration).
+
+        Each swing foot moves with probability ½ to a cell drawn uniformly among the valid
+        cells within ``explore_radius`` of its foothold — any cell, holes and edges included.
+        (Not among the search's candidates: those are the cheapest cell of each 3 cm block of
+        the current cost map, so once the cost has learned anything they avoid holes.
+        Measured on 12 training stones episodes at ε = 0.6: 11 of 372 landed feet on hole
+        cells when drawing among candidates.)
         """
-        points = self.search.cands.points
+        points = self.explorable
         feet = child.feet.copy()
         for leg in np.flatnonzero(swing):
             if self.rng.random() >= 0.5:
@@ -182,9 +201,8 @@ class Episode:
             )
             if len(near):
                 feet[leg] = points[near[int(self.rng.integers(len(near)))]]
-        dist = child.dist
         return SearchNode(child.phase, feet, child.feet_cost, child.body, child.g, child.f,
-                          child.margin, dist, child.parent)  # fmt: skip
+                          child.margin, child.dist, child.parent)  # fmt: skip
 
     def command(self) -> StepCommand | None:
         """The next step (None if the episode is over or the expansion has no child)."""
@@ -226,6 +244,11 @@ class Episode:
         held &= outcome.foot_slip < cfg.hold_tolerance
         rec.foot_features.extend(self._foot_features(child.feet[swing]))
         rec.foot_held.extend(bool(h) for h in held[swing])
+        opt = self.env.opt
+        rec.foot_credit.step(swing, foot_reward(
+            outcome.foot_slip, outcome.foot_landing_error, outcome.foot_contact, outcome.fell,
+            opt.slip_scale, opt.landing_scale, self.rewards.fall_penalty,
+        ))  # fmt: skip
         self.node, self._pending = child, None
         rec.progress = float(self.start_dist - child.dist)
         if outcome.fell:

@@ -51,6 +51,7 @@ from hexopt.learning.reinforcement.value_function import LinearValue
 from hexopt.terrain.families import FamilyTerrain
 
 CALIBRATIONS = ("truth", "held")
+CREDITS = ("foot", "state")
 #: Features of the value: the default L1-LR model's robust template features (the seed's 115
 #: templates over a 31 × 31 cm patch sampled every 3 cells, heights relative to the centre
 #: clipped at ±3 cm, h = 50 m⁻²). A floor wider than the patch looks like flat ground to any
@@ -85,7 +86,11 @@ class LearnerConfig:
         seed: Seed of the whole run.
         parallel: Environments simulated together (one batch).
         learning_rate: Normalised gradient step ``α`` in (0, 2).
-        epochs: Gradient steps per episode.
+        epochs: Gradient steps per episode (each regression of :func:`update`). 1000: measured
+            offline on the footholds of a 20-episode foot-credit run (seed 0) and 6 tuning
+            stones maps, the AUC of ``θ`` fitted from zero with 10 / 100 / 1000 / 5000 steps was
+            0.868 / 0.978 / 0.995 / 0.998 — normalised gradient descent on correlated template
+            features converges slowly, and 10 steps an episode left the ranking unfinished.
         robot: Robot name or description path.
         resolution: Terrain resolution [m/cell].
         rewards: Reward terms (its ``variant`` is overridden by ``variant``).
@@ -95,6 +100,10 @@ class LearnerConfig:
             maps; ``"held"``: which simulated feet held (what the learning loop's search uses
             either way).
         truth_cells: Safe and hole cells (each) sampled per training map for ``"truth"``.
+        credit: What the terrain weights ``θ`` learn from (:func:`update`): ``"foot"``
+            (default) — every landed foot's own discounted return (:class:`~.rewards.FootCredit`),
+            all footholds of the run so far; ``"state"`` — the states' returns, as the issue
+            first describes it (a state's return is shared by its six feet).
 
     """
 
@@ -104,16 +113,19 @@ class LearnerConfig:
     seed: int = 0
     parallel: int = 2
     learning_rate: float = 0.3
-    epochs: int = 10
+    epochs: int = 1000
     robot: str = "snake_monster"
     resolution: float = 0.01
     rewards: RewardConfig = field(default_factory=RewardConfig)
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
     calibration: str = "truth"
     truth_cells: int = 300
+    credit: str = "foot"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "families", check_families(tuple(self.families)))
+        if self.credit not in CREDITS:
+            raise ConfigError("credit", self.credit, f"must be one of {', '.join(CREDITS)}")
         if self.calibration not in CALIBRATIONS:
             raise ConfigError(
                 "calibration", self.calibration, f"must be one of {', '.join(CALIBRATIONS)}"
@@ -148,14 +160,28 @@ def _returns(config: LearnerConfig, rewards: list[float]) -> NDArray[np.float64]
 
 
 def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) -> None:
-    """Learn from one finished episode: value by its returns, then the cost calibration."""
-    if record.states:
-        returns = _returns(config, record.rewards)
-        state.value = state.value.fitted(
-            np.stack(record.states), returns, config.learning_rate, config.epochs
-        )
+    """Learn from one finished episode: value by its returns, then the cost calibration.
+
+    ``credit="state"``: all of ``w`` by gradient descent on the episode's state returns.
+    ``credit="foot"``: ``θ`` by gradient descent on the per-foothold returns of every foot
+    landed so far (:meth:`~.value_function.LinearValue.terrain_fitted`), then ``w_goal`` (goal
+    variant) and ``b`` on the episode's state returns with ``θ`` fixed.
+    """
     state.foot_features.extend(record.foot_features)
     state.foot_held.extend(record.foot_held)
+    state.foot_returns.extend(record.foot_credit.returns)
+    rate, epochs = config.learning_rate, config.epochs
+    if config.credit == "foot" and state.foot_features:
+        state.value = state.value.terrain_fitted(
+            np.stack(state.foot_features), state.foot_returns, rate, epochs
+        )
+    if record.states:
+        returns = _returns(config, record.rewards)
+        free = None
+        if config.credit == "foot":
+            free = np.zeros(state.value.weights.size, bool)
+            free[[0, -1]] = [config.variant == "goal", True]
+        state.value = state.value.fitted(np.stack(record.states), returns, rate, epochs, free)
     if state.foot_features:
         u = state.value.terrain_value(np.stack(state.foot_features))
         state.scale, state.offset = calibrate(u, state.foot_held)

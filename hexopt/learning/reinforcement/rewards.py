@@ -8,12 +8,23 @@
 step that went as planned; slip, landing error, tilt, support margin and lost contacts cost,
 −1 after a fall): a goal-directed walk earns most by reaching the goal soon on steps that
 hold, a wander by surviving many steps that hold.
+
+**Per-foot rewards** (:func:`foot_reward`, the ``"foot"`` credit of
+:class:`~hexopt.learning.reinforcement.learner.LearnerConfig`): a step's stability is a sum of
+terms most of which belong to one foot — its slip, its landing error, whether it is down — so
+each foot standing on a foothold is given its own reward ``−min(1, slip/slip_scale +
+landing_error/landing_scale + [not down])`` (landing error on the step that put it there only),
+and every foot on the ground shares ``− fall_penalty`` on a fall. The foothold's return is the
+discounted sum of its foot's rewards while it stands there (:class:`FootCredit`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
 
 from hexopt.errors import ConfigError
 
@@ -60,3 +71,59 @@ class RewardConfig:
         else:
             r = stability + self.time_bonus
         return float(r - (self.fall_penalty if fell else 0.0))
+
+
+def foot_reward(
+    slip: NDArray[np.float64],
+    landing_error: NDArray[np.float64],
+    down: NDArray[np.bool_],
+    fell: bool,
+    slip_scale: float,
+    landing_scale: float,
+    fall_penalty: float,
+) -> NDArray[np.float64]:
+    """Per-foot rewards ``[n_legs]`` of one step (module doc).
+
+    Args:
+        slip: ``[n_legs]`` slip of each foot [m].
+        landing_error: ``[n_legs]`` landing error [m] (0 for feet that did not land this step).
+        down: ``[n_legs]`` whether each foot is on the ground at the end.
+        fell: Whether the step ended in a fall.
+        slip_scale: Slip [m] that costs one unit.
+        landing_scale: Landing error [m] that costs one unit.
+        fall_penalty: Shared by every foot on a fall.
+
+    """
+    penalty = (
+        np.asarray(slip, float) / slip_scale + np.asarray(landing_error, float) / landing_scale
+    )
+    penalty = penalty + (~np.asarray(down, dtype=bool)).astype(float)
+    return -np.minimum(1.0, penalty) - (fall_penalty if fell else 0.0)
+
+
+@dataclass
+class FootCredit:
+    """Discounted per-foothold returns, built step by step (module doc).
+
+    Every landed swing foot opens a foothold entry; while its leg stands there, the foot's
+    reward of each step ``k`` steps after the landing adds ``gamma**k`` times itself to the
+    entry's return. The entry closes when the leg swings again.
+
+    Attributes:
+        gamma: Discount per step in ``[0, 1)``.
+        returns: The entries' returns, in landing order.
+
+    """
+
+    gamma: float
+    returns: list[float] = field(default_factory=list)
+    _open: dict[int, tuple[int, int]] = field(default_factory=dict)
+
+    def step(self, swing: NDArray[np.bool_], rewards: NDArray[np.float64]) -> None:
+        """Credit one step: ``swing`` legs open new entries, all open entries take rewards."""
+        for leg in np.flatnonzero(swing):
+            self._open[int(leg)] = (len(self.returns), 0)
+            self.returns.append(0.0)
+        for leg, (entry, age) in list(self._open.items()):
+            self.returns[entry] += self.gamma**age * float(rewards[leg])
+            self._open[leg] = (entry, age + 1)

@@ -99,7 +99,12 @@ class LinearValue:
         return np.asarray(features, dtype=np.float64) @ self.theta
 
     def fitted(
-        self, states: ArrayLike, returns: ArrayLike, learning_rate: float, epochs: int = 1
+        self,
+        states: ArrayLike,
+        returns: ArrayLike,
+        learning_rate: float,
+        epochs: int = 1,
+        free: ArrayLike | None = None,
     ) -> LinearValue:
         """The weights after ``epochs`` full-batch gradient steps towards the returns.
 
@@ -108,6 +113,8 @@ class LinearValue:
             returns: ``[T]`` their returns.
             learning_rate: Normalised step ``α`` in (0, 2) (module doc).
             epochs: Gradient steps.
+            free: ``[n + 2]`` mask of the weights that move (default all); the step is
+                normalised by the mean squared norm of those components of the states.
 
         Raises:
             ConfigError: shapes disagree or ``learning_rate`` / ``epochs`` are not positive.
@@ -122,9 +129,52 @@ class LinearValue:
         if int(epochs) != epochs or epochs < 1:
             raise ConfigError("epochs", epochs, "must be a positive integer")
         w = self.weights.copy()
-        if len(G) == 0:
+        mask = np.ones(w.size, bool) if free is None else np.asarray(free, dtype=bool)
+        if len(G) == 0 or not mask.any():
             return LinearValue(w)
-        step = learning_rate / float(np.mean(np.sum(X * X, axis=1)))
+        Xf = X[:, mask]
+        norm = float(np.mean(np.sum(Xf * Xf, axis=1)))
+        if norm == 0.0:
+            return LinearValue(w)
+        step = learning_rate / norm
         for _ in range(int(epochs)):
-            w += step * X.T @ (G - X @ w) / len(G)
+            w[mask] += step * Xf.T @ (G - X @ w) / len(G)
         return LinearValue(w)
+
+    def terrain_fitted(
+        self, foot_features: ArrayLike, foot_returns: ArrayLike, learning_rate: float, epochs: int
+    ) -> LinearValue:
+        r"""``θ`` after ``epochs`` gradient steps towards per-foothold returns (per-foot credit).
+
+        The terrain value of one foot, ``θᵀφ(p) + c``, is regressed on the returns ``G_f`` of
+        the footholds (:class:`~.rewards.FootCredit`) by full-batch gradient descent on the
+        mean squared error, with the intercept ``c`` at its optimum for every ``θ`` — the
+        same as regressing the centred returns on the centred features:
+
+        .. math::
+
+            \theta \leftarrow \theta + \frac{\alpha}{\overline{\|\tilde\phi\|^2}}
+            \frac{1}{F} \sum_f \bigl(\tilde G_f - \theta^\top \tilde\phi_f\bigr)\,
+            \tilde\phi_f, \qquad \tilde\phi_f = \phi_f - \bar\phi,\;
+            \tilde G_f = G_f - \bar G
+
+        ``w_goal`` and ``b`` are kept (``c`` is not part of a state's value: the state bias
+        and the calibration absorb constants).
+
+        Raises:
+            ConfigError: shapes disagree or ``learning_rate`` / ``epochs`` are not positive.
+
+        """
+        Phi = np.asarray(foot_features, dtype=np.float64)
+        G = np.asarray(foot_returns, dtype=np.float64)
+        if Phi.ndim != 2 or Phi.shape[1] != self.n_features or G.shape != (Phi.shape[0],):
+            raise ConfigError("features/returns", (Phi.shape, G.shape), "need [F, n] and [F]")
+        w = self.weights.copy()
+        if len(G) < 2:
+            return LinearValue(w)
+        states = np.concatenate(
+            [np.zeros((len(G), 1)), Phi - Phi.mean(0), np.zeros((len(G), 1))], 1
+        )
+        free = np.r_[False, np.ones(self.n_features, bool), False]
+        value = LinearValue(w).fitted(states, G - G.mean(), learning_rate, epochs, free)
+        return value
