@@ -142,3 +142,31 @@ def test_final_calibration_follows_the_chosen_data():
     assert final_calibration(LearnerConfig(calibration="held"), state) == (0.7, 0.1)
     with pytest.raises(ConfigError):
         LearnerConfig(calibration="held-out")
+
+
+def test_foot_credit_learns_theta_from_the_feet_and_the_bias_from_the_states():
+    """credit='foot': θ follows the footholds' own returns (the foot on φ = 1 failed, the one
+    on φ = −1 held: θ < 0), fitted from zero each episode (a previous θ is forgotten); the
+    state returns move only the bias in wander (w_goal stays 0); credit='state' fits all of w
+    to the state returns instead."""
+    from hexopt.learning.reinforcement.episodes import EpisodeRecord
+    from hexopt.learning.reinforcement.learner import LearnerState, update
+    from hexopt.learning.reinforcement.rewards import FootCredit
+    from hexopt.learning.reinforcement.value_function import LinearValue
+
+    def record():
+        credit = FootCredit(0.5, returns=[0.0, -1.0])
+        states = [np.array([0.0, 5.0, 1.0])]  # the state return would push θ up
+        return EpisodeRecord(states, [3.0], [np.array([-1.0]), np.array([1.0])], [True, False],
+                             credit)  # fmt: skip
+
+    foot = LearnerState(LinearValue(np.array([0.0, 7.0, 0.0])))
+    update(foot, LearnerConfig(credit="foot"), record())
+    assert foot.value.theta[0] == pytest.approx(-0.5)  # the least-squares slope
+    assert foot.value.w_goal == 0.0 and foot.value.bias > 0
+    assert foot.foot_returns == [0.0, -1.0]
+    state = LearnerState(LinearValue.zeros(1))
+    update(state, LearnerConfig(credit="state"), record())
+    assert state.value.theta[0] > 0
+    with pytest.raises(ConfigError):
+        LearnerConfig(credit="leg")

@@ -54,3 +54,31 @@ def test_shape_mismatch_is_refused():
     """States of the wrong width are a ConfigError."""
     with pytest.raises(ConfigError):
         LinearValue.zeros(2).fitted(np.ones((2, 3)), [1.0, 2.0], 0.5)
+
+
+def test_free_mask_moves_only_the_chosen_weights():
+    """With free = [w_goal, b] only, θ keeps its value and the step is normalised by the free
+    components: x = [1, 5, 1], G = 2, θ = 1 fixed → residual −3, mean ‖x_free‖² = 2, α = 1:
+    w_goal = b = −1.5."""
+    value = LinearValue(np.array([0.0, 1.0, 0.0]))
+    moved = value.fitted([[1.0, 5.0, 1.0]], [2.0], 1.0, free=[True, False, True])
+    np.testing.assert_allclose(moved.weights, [-1.5, 1.0, -1.5])
+
+
+def test_terrain_update_on_hand_computed_footholds():
+    """Footholds φ = 0, 2 with returns −1, 1: centred φ = ∓1, G = ∓1, mean ‖φ̃‖² = 1; one step
+    at α = 0.5 from θ = 0 gives θ = 0.5; w_goal and b are kept."""
+    value = LinearValue(np.array([0.7, 0.0, -0.2]))
+    moved = value.terrain_fitted([[0.0], [2.0]], [-1.0, 1.0], 0.5, 1)
+    np.testing.assert_allclose(moved.weights, [0.7, 0.5, -0.2])
+
+
+def test_terrain_update_converges_to_least_squares_with_an_intercept():
+    """Many steps reach the least-squares slope of the returns on the features (any offset
+    of the returns goes into the intercept, not θ)."""
+    rng = np.random.default_rng(1)
+    Phi = rng.normal(size=(60, 3))
+    G = Phi @ np.array([1.0, -0.5, 0.2]) + 4.0 + 0.01 * rng.normal(size=60)
+    fitted = LinearValue.zeros(3).terrain_fitted(Phi, G, 0.9, 3000)
+    A = np.column_stack([Phi, np.ones(60)])
+    np.testing.assert_allclose(fitted.theta, np.linalg.lstsq(A, G, rcond=None)[0][:3], atol=1e-6)

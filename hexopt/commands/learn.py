@@ -36,6 +36,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="what the model's 0.5 line is fitted to: the training maps' exact safe/hole cells "
         "or which simulated feet held [truth]",
     )
+    rl.add_argument(
+        "--credit",
+        choices=("foot", "state"),
+        default="foot",
+        help="what the terrain weights learn from: each landed foot's own return, or the "
+        "states' returns shared by their feet [foot]",
+    )
     rl.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     rl.set_defaults(func=run_rl)
 
@@ -54,6 +61,7 @@ def run_rl(args: argparse.Namespace) -> int:
     config = LearnerConfig(
         variant=args.variant, episodes=args.episodes, families=families, seed=args.seed,
         parallel=args.parallel, robot=args.robot, calibration=args.calibration,
+        credit=args.credit,
     )  # fmt: skip
     state, model = learn(config, args.out)
     rows = state.rows

@@ -13,9 +13,9 @@ expansion has no child (stuck), or after ``max_steps``.
 Besides the states and rewards, every landed swing foot is recorded with the features of its
 foothold and whether it **held** (stayed within ``hold_tolerance`` of where it was put down,
 slipped less than that and touches the ground): the data that scales the learned terrain value to a
-cost (:mod:`.extraction`), and its discounted per-foot return (:class:`~.rewards.FootCredit`:
-the foot's own slip, landing error and contact while it stands there, and falls): the targets
-of the ``"foot"`` credit (:mod:`.learner`).
+cost (:mod:`.extraction`), and its per-foothold return (:class:`~.rewards.FootCredit`: whether
+its foot held, at landing and — if ``foot_gamma > 0`` — discounted while it stands there): the
+targets of the ``"foot"`` credit (:mod:`.learner`).
 
 :class:`Episode` is stepped from outside (:meth:`Episode.command`, then
 :meth:`Episode.record`) so that many episodes run in lockstep with one vectorised
@@ -147,7 +147,7 @@ class Episode:
         self.use_goal = rewards.variant == "goal"
         x_end = terrain.extent[1] - 0.35
         self.goal = Goal(config.goal_x if self.use_goal else x_end, 0.0, config.goal_tolerance)
-        self.record_ = EpisodeRecord(foot_credit=FootCredit(rewards.gamma))
+        self.record_ = EpisodeRecord(foot_credit=FootCredit(rewards.foot_gamma))
         self.done = False
         try:
             self.node: SearchNode = self.search.start_node(0.0, 0.0, 0.0, self.goal)
@@ -244,10 +244,9 @@ class Episode:
         held &= outcome.foot_slip < cfg.hold_tolerance
         rec.foot_features.extend(self._foot_features(child.feet[swing]))
         rec.foot_held.extend(bool(h) for h in held[swing])
-        opt = self.env.opt
         rec.foot_credit.step(swing, foot_reward(
-            outcome.foot_slip, outcome.foot_landing_error, outcome.foot_contact, outcome.fell,
-            opt.slip_scale, opt.landing_scale, self.rewards.fall_penalty,
+            outcome.foot_slip, outcome.foot_landing_error, outcome.foot_contact,
+            cfg.hold_tolerance,
         ))  # fmt: skip
         self.node, self._pending = child, None
         rec.progress = float(self.start_dist - child.dist)

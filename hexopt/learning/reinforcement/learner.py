@@ -163,8 +163,11 @@ def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) ->
     """Learn from one finished episode: value by its returns, then the cost calibration.
 
     ``credit="state"``: all of ``w`` by gradient descent on the episode's state returns.
-    ``credit="foot"``: ``θ`` by gradient descent on the per-foothold returns of every foot
-    landed so far (:meth:`~.value_function.LinearValue.terrain_fitted`), then ``w_goal`` (goal
+    ``credit="foot"``: ``θ`` by ``epochs`` gradient steps from zero on the per-foothold returns
+    of every foot landed so far (:meth:`~.value_function.LinearValue.terrain_fitted`; the
+    number of steps from zero is the fit's regularisation: measured offline on the footholds
+    of a 40-episode run, continuing from the previous episode's θ — 40 000 steps in all —
+    gave tuning-stones AUC 0.909, 1000 steps from zero 0.983), then ``w_goal`` (goal
     variant) and ``b`` on the episode's state returns with ``θ`` fixed.
     """
     state.foot_features.extend(record.foot_features)
@@ -172,7 +175,8 @@ def update(state: LearnerState, config: LearnerConfig, record: EpisodeRecord) ->
     state.foot_returns.extend(record.foot_credit.returns)
     rate, epochs = config.learning_rate, config.epochs
     if config.credit == "foot" and state.foot_features:
-        state.value = state.value.terrain_fitted(
+        unfitted = np.r_[state.value.w_goal, np.zeros(state.value.n_features), state.value.bias]
+        state.value = LinearValue(unfitted).terrain_fitted(
             np.stack(state.foot_features), state.foot_returns, rate, epochs
         )
     if record.states:
@@ -363,6 +367,27 @@ def learn(
     return state, write_outputs(folder, config, state, world.spec, world.scaling)
 
 
+def command_line(config: LearnerConfig) -> str:
+    """The ``hexopt learn rl`` options that reproduce a run of ``config`` (its provenance).
+
+    Settings the command line does not offer are only named when they differ from the
+    defaults (``LearnerConfig`` fields, as ``name=value``).
+    """
+    line = (
+        f"hexopt learn rl --variant {config.variant} --episodes {config.episodes} "
+        f"--terrains {','.join(config.families)} --seed {config.seed} "
+        f"--parallel {config.parallel} --robot {config.robot} "
+        f"--calibration {config.calibration} --credit {config.credit}"
+    )
+    default = LearnerConfig(variant=config.variant)
+    others = [
+        f"{name}={getattr(config, name)!r}"
+        for name in ("learning_rate", "epochs", "resolution", "rewards", "episode", "truth_cells")
+        if getattr(config, name) != getattr(default, name)
+    ]
+    return line + (f" (API settings: {', '.join(others)})" if others else "")
+
+
 def write_outputs(
     folder: Path,
     config: LearnerConfig,
@@ -375,7 +400,10 @@ def write_outputs(
     scale, offset = final_calibration(config, state)
     info = {
         "trained_by": "hexopt learn rl",
+        "command": command_line(config),
         "variant": config.variant,
+        "credit": config.credit,
+        "epochs": config.epochs,
         "episodes": state.done,
         "families": list(config.families),
         "seed": config.seed,

@@ -10,12 +10,17 @@ step that went as planned; slip, landing error, tilt, support margin and lost co
 hold, a wander by surviving many steps that hold.
 
 **Per-foot rewards** (:func:`foot_reward`, the ``"foot"`` credit of
-:class:`~hexopt.learning.reinforcement.learner.LearnerConfig`): a step's stability is a sum of
-terms most of which belong to one foot — its slip, its landing error, whether it is down — so
-each foot standing on a foothold is given its own reward ``−min(1, slip/slip_scale +
-landing_error/landing_scale + [not down])`` (landing error on the step that put it there only),
-and every foot on the ground shares ``− fall_penalty`` on a fall. The foothold's return is the
-discounted sum of its foot's rewards while it stands there (:class:`FootCredit`).
+:class:`~hexopt.learning.reinforcement.learner.LearnerConfig`): a step's stability is mostly a
+sum of terms that belong to one foot — its slip, its landing error, whether it is down — so
+each foot on a foothold gets its own reward: 1 if it **held** in that step (landing error and
+slip below the hold tolerance, on the ground), else 0. A foothold's return is the sum of its
+foot's rewards while it stands there, discounted by ``foot_gamma`` (:class:`FootCredit`).
+``foot_gamma = 0`` (default): a foothold is credited with how its foot landed, nothing later.
+Chosen on tuning maps (6 target stones maps; footholds of a 40-episode wander run, θ fitted
+from zero by 1000 gradient steps): AUC of the terrain value 0.996 with this reward, against
+0.983 with a continuous reward ``−min(1, slip/2 cm + landing/3 cm + [not down])`` discounted
+by 0.5 with the fall penalty shared by every standing foot — a fall is blamed on feet that
+had nothing to do with it.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ class RewardConfig:
         fall_penalty: Penalty on a fall (both variants).
         gamma: Discount of the wander returns, in [0, 1) (0.5: a state is credited mostly
             for the next two steps, so the end of an episode does not colour the early states).
+        foot_gamma: Discount of the per-foothold returns, in [0, 1) (module doc).
 
     """
 
@@ -53,6 +59,7 @@ class RewardConfig:
     time_bonus: float = 1.0
     fall_penalty: float = 5.0
     gamma: float = 0.5
+    foot_gamma: float = 0.0
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -61,8 +68,10 @@ class RewardConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(name, value, "must be a finite number >= 0")
-        if not (math.isfinite(self.gamma) and 0 <= self.gamma < 1):
-            raise ConfigError("gamma", self.gamma, "the discount must lie in [0, 1)")
+        for name in ("gamma", "foot_gamma"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0 <= value < 1):
+                raise ConfigError(name, value, "the discount must lie in [0, 1)")
 
     def reward(self, stability: float, fell: bool, at_goal: bool) -> float:
         """Reward of one step with this ``stability`` that fell or reached the goal."""
@@ -77,28 +86,19 @@ def foot_reward(
     slip: NDArray[np.float64],
     landing_error: NDArray[np.float64],
     down: NDArray[np.bool_],
-    fell: bool,
-    slip_scale: float,
-    landing_scale: float,
-    fall_penalty: float,
+    tolerance: float,
 ) -> NDArray[np.float64]:
-    """Per-foot rewards ``[n_legs]`` of one step (module doc).
+    """Per-foot rewards ``[n_legs]`` of one step: 1 where the foot held, else 0 (module doc).
 
     Args:
         slip: ``[n_legs]`` slip of each foot [m].
         landing_error: ``[n_legs]`` landing error [m] (0 for feet that did not land this step).
         down: ``[n_legs]`` whether each foot is on the ground at the end.
-        fell: Whether the step ended in a fall.
-        slip_scale: Slip [m] that costs one unit.
-        landing_scale: Landing error [m] that costs one unit.
-        fall_penalty: Shared by every foot on a fall.
+        tolerance: Slip and landing error [m] below which a foot held.
 
     """
-    penalty = (
-        np.asarray(slip, float) / slip_scale + np.asarray(landing_error, float) / landing_scale
-    )
-    penalty = penalty + (~np.asarray(down, dtype=bool)).astype(float)
-    return -np.minimum(1.0, penalty) - (fall_penalty if fell else 0.0)
+    held = (np.asarray(slip, float) < tolerance) & (np.asarray(landing_error, float) < tolerance)
+    return (held & np.asarray(down, dtype=bool)).astype(np.float64)
 
 
 @dataclass
