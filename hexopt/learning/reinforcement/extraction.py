@@ -56,6 +56,8 @@ from hexopt.learning.reinforcement.value_function import LinearValue
 #: 99.4 % / 88.5 %, 0.05 → 97.3 % / 90.8 %, 0.10 → 85.6 % / 93.8 % — 0.05 is the highest
 #: line that keeps the stones' acceptance above 90 % with a margin (trenches: 100 % / 100 % at
 #: every one); the balanced fit's own line gives 99.9 % / 85.8 %.
+#: (Chosen for the earlier state-credit model; kept for the per-foot-credit one, whose shipped
+#: 40-episode model accepts 95.5 % and rejects 97.8 % on 8 tuning target stones maps at it.)
 TRUTH_SAFE_QUANTILE = 0.05
 #: Ridge on (a, c) of the calibration (keeps the fit finite when the classes separate).
 CALIBRATION_RIDGE = 1e-3
