@@ -74,12 +74,13 @@ class LearnerConfig:
 
     Attributes:
         variant: ``"wander"`` (default) or ``"goal"`` (:mod:`.rewards`, :mod:`.returns`).
-            Measured with seed 0 on 12 held-out maps (tutorial 8): wander's terrain value
-            ranks stone holes below stone tops with AUC 0.87 after 20 episodes and 0.94 after
-            40 (trenches 1.00); goal-directed's ranks holes at or above safe cells after 20
-            and 40 episodes (its extracted cost is 0.5 everywhere): rough ground lies between
-            start and goal, so its undiscounted returns credit rough-ground states for the
-            goal bonus that follows them.
+            With ``credit="state"`` (seed 0, 12 held-out maps, tutorial 8) wander's terrain
+            value ranked stone holes below stone tops with AUC 0.87 after 20 episodes and 0.94
+            after 40; goal-directed's ranked holes at or above safe cells (extracted cost 0.5
+            everywhere): its undiscounted returns credit rough-ground states for the goal bonus
+            that follows them. With ``credit="foot"`` (default) the terrain weights learn from
+            the feet alone and both variants rank well (tuning stones AUC: wander 40 episodes
+            0.992, goal 20 episodes 0.996).
         episodes: Episodes in all.
         families: Terrain families drawn from (:mod:`hexopt.terrain.families`, training seeds:
             :mod:`.terrain_sets`).

@@ -121,9 +121,9 @@ class FootCredit:
 
     def step(self, swing: NDArray[np.bool_], rewards: NDArray[np.float64]) -> None:
         """Credit one step: ``swing`` legs open new entries, all open entries take rewards."""
-        for leg in np.flatnonzero(swing):
-            self._open[int(leg)] = (len(self.returns), 0)
+        for leg in np.flatnonzero(swing).tolist():
+            self._open[leg] = (len(self.returns), 0)
             self.returns.append(0.0)
-        for leg, (entry, age) in list(self._open.items()):
-            self.returns[entry] += self.gamma**age * float(rewards[leg])
-            self._open[leg] = (entry, age + 1)
+        for open_leg, (entry, age) in list(self._open.items()):
+            self.returns[entry] += self.gamma**age * float(rewards[open_leg])
+            self._open[open_leg] = (entry, age + 1)
