@@ -186,10 +186,12 @@ class Episode:
 
         Each swing foot moves with probability ½ to a cell drawn uniformly among the valid
         cells within ``explore_radius`` of its foothold — any cell, holes and edges included.
-        (Not among the search's candidates: those are the cheapest cell of each 3 cm block of
-        the current cost map, so once the cost has learned anything they avoid holes.
-        Measured on 12 training stones episodes at ε = 0.6: 11 of 372 landed feet on hole
-        cells when drawing among candidates.)
+        (Not only among the search's candidates: those are at most one cell per 3 cm block,
+        the cheapest of the current cost, and a candidate is suppressed next to a cheaper one,
+        so a 3.5 cm gap between stones next to a cheap stone top rarely has one. Measured on
+        12 training stones episodes at ε = 0.6, from a zero value: 11 of 372 landed feet on
+        hole cells drawing among candidates, 13 of 450 among all cells — the same share while
+        the cost is still nearly uniform; the change matters once it has learned.)
         """
         points = self.explorable
         feet = child.feet.copy()
