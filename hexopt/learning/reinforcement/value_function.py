@@ -21,6 +21,10 @@ states of an episode, with the step normalised by the mean squared norm of the s
     w \leftarrow w + \frac{\alpha}{\overline{\|x\|^2}} \frac{1}{T}
     \sum_t \bigl(G_t - w^\top x(s_t)\bigr)\, x(s_t),
     \qquad \overline{\|x\|^2} = \frac{1}{T} \sum_t \|x(s_t)\|^2
+
+With per-foot credit (the learner's default) ``θ`` is instead fitted to the returns of single
+footholds (:meth:`LinearValue.terrain_fitted`) and only ``w_goal`` and ``b`` to the states'
+(``fitted`` with a ``free`` mask).
 """
 
 from __future__ import annotations
