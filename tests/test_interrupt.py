@@ -18,6 +18,24 @@ from hexopt.interrupt import deferred_interrupt, interrupt_requested
 from hexopt.paths import problems_dir
 
 
+def _sigint_as_at_a_terminal() -> None:
+    """SIGINT raises KeyboardInterrupt, as in a process started from a terminal.
+
+    A test run started in the background by a non-interactive shell inherits SIGINT *ignored*,
+    which hexopt rightly leaves alone; these tests are about the terminal case.
+    """
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+@pytest.fixture(autouse=True)
+def sigint_default():
+    """Each test starts with the terminal's SIGINT handler and leaves the one it found."""
+    found = signal.getsignal(signal.SIGINT)
+    _sigint_as_at_a_terminal()
+    yield
+    signal.signal(signal.SIGINT, found)
+
+
 def test_first_sigint_is_deferred_to_the_end_of_the_block():
     """Inside the block the first SIGINT only raises the flag; leaving the block raises."""
     reached_end = False
@@ -73,6 +91,7 @@ def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
         stdout=subprocess.PIPE,
         stderr=follower,
         cwd=tmp_path,
+        preexec_fn=_sigint_as_at_a_terminal,
     )
     os.close(follower)
     seen = bytearray()
