@@ -107,14 +107,15 @@ def test_moved_joint_breaks_the_integration_rule(walk):
 
 @pytest.mark.slow
 def test_too_low_torque_limits_are_reported_infeasible_by_name(robot, flat, plan):
-    """With 2 % of the URDF torque limits the NLP fails and names the torque constraint."""
+    """With 2 % of the URDF torque limits the NLP fails and names the torque constraint (at a
+    knot, or at a dynamics sample inside an interval)."""
     options = FAST.with_(tau_scale=0.02, max_iter=40)
     result = optimize_plan(plan, flat, robot, options)
     assert not result.converged and result.infeasible, result.summary()
     worst = result.diagnosis.relaxed[0]
-    assert worst.block == "torque_limits"
-    assert "torque_limits" in result.summary()
-    assert worst.time >= 0.0 and worst.detail in robot.joint_names
+    assert worst.block in ("torque_limits", "interval_torque_limits")
+    assert worst.block in result.summary()
+    assert worst.time >= 0.0 and worst.detail.split()[0] in robot.joint_names  # "joint[ sN]"
     assert result.to_dict()["diagnosis"]["infeasible"] is True
 
 
