@@ -102,6 +102,18 @@ def test_stance_positions_are_equalities_except_for_a_backend_needing_a_band():
     np.testing.assert_allclose(widths["fatrop centres"], widths["ipopt centres"], atol=1e-12)
 
 
+def test_fatrop_gets_at_least_the_dynamics_samples_it_declares():
+    """IPOPT gets the asked one sample per interval; fatrop, which declares two (with one it
+    does not converge), gets two: twice the interval torque rows of IPOPT's NLP."""
+    counts = {}
+    for solver in ("ipopt", "fatrop"):
+        options = TrajoptOptions(solver=solver, knots_per_phase=2, dynamics_samples=1)
+        nlp = _one_step_problem(options).nlp
+        counts[solver] = sum(r.block == "interval_torque_limits" for r in nlp.rows)
+    assert counts["ipopt"] > 0
+    assert counts["fatrop"] == 2 * counts["ipopt"]
+
+
 @pytest.mark.solvers
 def test_hpipm_layout_keeps_the_last_knots_controls():
     """sqpmethod/hpipm's stage layout covers every variable and row once, with an empty

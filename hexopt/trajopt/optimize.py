@@ -177,6 +177,8 @@ def prepare_problem(
     needs = backend_for(options).capabilities_for(options)
     if needs.stance_band > options.stance_position_tolerance:
         options = options.with_(stance_position_tolerance=needs.stance_band)
+    if needs.min_dynamics_samples > options.dynamics_samples:
+        options = options.with_(dynamics_samples=needs.min_dynamics_samples)
     stagewise = needs.stagewise_hessian
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start

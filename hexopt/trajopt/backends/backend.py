@@ -26,6 +26,8 @@ class Capabilities:
         stance_band: Smallest ``stance_position_tolerance`` [m] the back-end needs: > 0 for
             one that cannot take equality rows on a knot's state alone (fatrop); the
             transcription for it uses at least this band.
+        min_dynamics_samples: Fewest ``dynamics_samples`` per interval the back-end converges
+            with (measured); the transcription for it uses at least this many.
 
     """
 
@@ -34,6 +36,7 @@ class Capabilities:
     stagewise_hessian: bool
     variable_scaling: bool = False
     stance_band: float = 0.0
+    min_dynamics_samples: int = 0
 
 
 class Backend(ABC):

@@ -28,6 +28,12 @@ So fatrop gets the stance positions as a band of ±``STANCE_BAND`` about the foo
 (:attr:`Capabilities.stance_band`; inequality rows go to its barrier, not its recursion): the
 2-step walk then converges in 75 iterations (9.6 s) and verifies, the 8-step bench in 92
 iterations (39 s of solve) and verifies. IPOPT keeps the equalities (the option's default).
+
+It also needs two dynamics samples per interval (:attr:`Capabilities.min_dynamics_samples`):
+with one (the default since the sample at Δt/2 was dropped for IPOPT), the one-step flat walk
+(4 knot intervals a phase) stops at 301 iterations without converging (6.3 s), with two it
+converges in 50 (1.5 s) — measured on main, 2026-12-15; why the end-of-interval sample alone
+upsets fatrop was not found.
 """
 
 from __future__ import annotations
@@ -51,6 +57,7 @@ class FatropBackend(Backend):
         iteration_callback=False,
         stagewise_hessian=True,
         stance_band=STANCE_BAND,
+        min_dynamics_samples=2,
     )
 
     def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
