@@ -179,6 +179,9 @@ def prepare_problem(
         options = options.with_(stance_position_tolerance=needs.stance_band)
     if needs.min_dynamics_samples > options.dynamics_samples:
         options = options.with_(dynamics_samples=needs.min_dynamics_samples)
+    if options.structured_derivatives and not needs.custom_derivatives:
+        # the back-end differentiates the NLP graph itself: no kernels to build (or compile)
+        options = options.with_(structured_derivatives=False)
     stagewise = needs.stagewise_hessian
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start
