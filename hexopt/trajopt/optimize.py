@@ -128,6 +128,39 @@ def find_violations(nlp: WalkingNLP, w: np.ndarray, limit: int = 10) -> list[Vio
     return summarise(found, limit)
 
 
+@dataclass(frozen=True)
+class Judgement:
+    """What a solver's output is worth (:func:`judge`).
+
+    Attributes:
+        w: The point judged: the solver's, or the initial guess if it returned non-finite values.
+        violations: Worst violated rows and bounds at ``w`` (knots local to the NLP).
+        converged: The solver succeeded, ``w`` is finite and nothing is violated.
+        diagnosis: Elastic diagnosis when not converged and ``options.diagnose``, else None.
+        diagnosis_time: Wall time of that diagnosis [s] (0 without one).
+    """
+
+    w: np.ndarray
+    violations: list[Violation]
+    converged: bool
+    diagnosis: Diagnosis | None
+    diagnosis_time: float
+
+
+def judge(nlp: WalkingNLP, out: SolverOutput, options: TrajoptOptions) -> Judgement:
+    """Judge a solver's output by the NLP's own rows: one rule for every solve and window."""
+    finite = bool(np.all(np.isfinite(out.w)))
+    w = out.w if finite else nlp.w0
+    found = find_violations(nlp, w)
+    converged = out.success and not found and finite
+    diagnosis, elapsed = None, 0.0
+    if not converged and options.diagnose:
+        started = time.perf_counter()
+        diagnosis = diagnose(nlp, options, w)
+        elapsed = time.perf_counter() - started
+    return Judgement(w, found, converged, diagnosis, elapsed)
+
+
 @dataclass
 class PreparedProblem:
     """A transcribed plan, ready for any solver (see :func:`prepare_problem`).
@@ -199,16 +232,13 @@ def finish(
     nlp, schedule = prepared.nlp, prepared.schedule
     times = dict(prepared.times) | {"setup": out.setup_time, "solve": out.solve_time}
     start = time.perf_counter()
-    w = out.w if np.all(np.isfinite(out.w)) else nlp.w0
-    found = find_violations(nlp, w)
+    verdict = judge(nlp, out, options)
+    w, found, converged = verdict.w, verdict.violations, verdict.converged
+    diagnosis = verdict.diagnosis
+    if diagnosis is not None:
+        times["diagnosis"] = verdict.diagnosis_time
+        start += verdict.diagnosis_time
     decoded = decode(nlp, w, len(robot.leg_names))
-    converged = out.success and not found and bool(np.all(np.isfinite(out.w)))
-    diagnosis = None
-    if not converged and options.diagnose:
-        started = time.perf_counter()
-        diagnosis = diagnose(nlp, options, w)
-        times["diagnosis"] = time.perf_counter() - started
-        start += times["diagnosis"]
     stats = {
         "name": out.solver,
         "status": out.status,

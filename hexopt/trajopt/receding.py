@@ -40,9 +40,8 @@ from hexopt.footsteps.plan import FootstepPlan
 from hexopt.terrain.heightmap import HeightMap
 from hexopt.trajopt.backends import backend_for
 from hexopt.trajopt.constraints import RowInfo
-from hexopt.trajopt.diagnosis import diagnose
 from hexopt.trajopt.guess import InitialGuess, initial_guess
-from hexopt.trajopt.optimize import PreparedProblem, find_violations
+from hexopt.trajopt.optimize import PreparedProblem, judge
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.output import decode
 from hexopt.trajopt.schedule import KnotSchedule, knot_schedule
@@ -227,14 +226,11 @@ def _solve_window(
     solver, setup = make_solver(nlp, options, on_iteration)
     out = run_solver(solver, nlp, options, setup)
     times = dict(prepared.times) | {"setup": out.setup_time, "solve": out.solve_time}
-    w = out.w if np.all(np.isfinite(out.w)) else nlp.w0
-    found = [replace(v, knot=v.knot + window.first_knot) for v in find_violations(nlp, w)]
-    converged = out.success and not found and bool(np.all(np.isfinite(out.w)))
-    diagnosis = None
-    if not converged and options.diagnose:
-        started = time.perf_counter()
-        diagnosis = diagnose(nlp, options, w)
-        times["diagnosis"] = time.perf_counter() - started
+    verdict = judge(nlp, out, options)
+    w, converged, diagnosis = verdict.w, verdict.converged, verdict.diagnosis
+    found = [replace(v, knot=v.knot + window.first_knot) for v in verdict.violations]
+    if diagnosis is not None:
+        times["diagnosis"] = verdict.diagnosis_time
     report = WindowReport(window, out.status, converged, out.iterations, times, out.objective,
                           str(found[0]) if found else "")  # fmt: skip
     decoded = decode(nlp, w, len(robot.leg_names))
