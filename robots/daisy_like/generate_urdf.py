@@ -63,12 +63,7 @@ def urdf_text() -> str:
 
 def main() -> int:
     """Write ``daisy_like.urdf`` next to this script (or print it with ``--stdout``)."""
-    text = urdf_text()
-    if "--stdout" in sys.argv:
-        sys.stdout.write(text)
-    else:
-        (HERE / "daisy_like.urdf").write_text(text)
-    return 0
+    return hexapod.write_or_print(urdf_text(), HERE / "daisy_like.urdf")
 
 
 if __name__ == "__main__":

@@ -392,14 +392,18 @@ def urdf_text(
     return header + base + "".join(leg_xml(leg, p) for leg in LEGS) + "</robot>\n"
 
 
-def main() -> int:
-    """Write ``snake_monster.urdf`` next to this script (or print it with ``--stdout``)."""
-    text = urdf_text()
+def write_or_print(text: str, path: Path) -> int:
+    """Write ``text`` to ``path`` (or print it with ``--stdout``): a generator's command line."""
     if "--stdout" in sys.argv:
         sys.stdout.write(text)
     else:
-        (HERE / "snake_monster.urdf").write_text(text)
+        path.write_text(text)
     return 0
+
+
+def main() -> int:
+    """Write ``snake_monster.urdf`` next to this script (or print it with ``--stdout``)."""
+    return write_or_print(urdf_text(), HERE / "snake_monster.urdf")
 
 
 if __name__ == "__main__":
