@@ -1,10 +1,12 @@
 """Thread count of the BLAS under CasADi's solvers (the OpenBLAS bundled with the casadi wheel).
 
 MUMPS (IPOPT's linear solver) calls this OpenBLAS for its dense frontal matrices. The walking
-NLP's fronts are small (one knot's variables and rows, about 100), so OpenBLAS's worker threads
-mostly wait: with one thread a solve takes less process CPU for the same wall time, which
-matters on a machine whose cores are shared (``hexopt bench trajopt`` measures it). The count is
-set through OpenBLAS's ``openblas_set_num_threads``; it is a property of the process.
+NLP's fronts are small (one knot's variables and rows, a few hundred), so OpenBLAS's worker
+threads gain no wall time and, idle, spin in ``sched_yield``: with one thread a solve takes half
+the process CPU for the same wall time, which matters on a machine whose cores are shared (CI
+runs two solves at once; ``hexopt bench trajopt`` measures it). The count is set through
+OpenBLAS's ``openblas_set_num_threads`` on the copy MUMPS links; it is a property of the
+process.
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ def _openblas() -> tuple[ctypes.CDLL, int] | None:
     import casadi as ca
 
     folder = Path(ca.__file__).parent
-    for path in sorted(folder.glob("libcasadi-tp-openblas*")):
+    # The wheel ships three copies (not links): ``.so``, ``.so.0`` and ``.so.0.3``. MUMPS and
+    # IPOPT link the soname ``.so.0``; setting the threads of another copy changes nothing.
+    for path in sorted(folder.glob("libcasadi-tp-openblas*"), key=lambda p: p.suffix != ".0"):
         try:
             lib = ctypes.CDLL(str(path))
             return lib, int(lib.openblas_get_num_threads())

@@ -106,9 +106,10 @@ class TrajoptOptions:
             ``amd`` took fewer IPOPT iterations than ``auto`` (``hexopt bench problems``).
         linear_solver_threads: Threads of the BLAS under the solver's linear algebra (the
             OpenBLAS that ships with CasADi, used by MUMPS): 1 (default) or more; 0 leaves
-            OpenBLAS's own choice (one per core). MUMPS's fronts here are small (about 100 rows,
-            one knot's variables and rows), so extra threads mostly wait; measured by
-            ``hexopt bench trajopt`` (its levers ``...:linear_solver_threads=0``).
+            OpenBLAS's own choice (one per core). MUMPS's fronts here are small (a few hundred
+            rows, one knot's variables and rows), so extra threads gain no wall time, and an idle
+            OpenBLAS worker spins in ``sched_yield`` through the solve (a whole core of process
+            CPU); measured by ``hexopt bench trajopt`` (its levers ``...:linear_solver_threads=0``).
         knots_per_phase: Knot intervals per plan phase (>= 2).
         dynamics: ``"full"``: base rows of the rigid-body inverse dynamics equal the contact
             wrench at every knot.
