@@ -158,3 +158,27 @@ def test_hpipm_sqp_stays_at_ipopts_optimum():
     assert np.maximum(np.maximum(nlp.lbg - g, g - nlp.ubg), 0.0).max() < 1e-8
     assert np.abs(sqp.w - out.w).max() < 1e-3
     assert abs(sqp.objective - out.objective) < 1e-6 * max(1.0, abs(out.objective))
+
+
+def test_capabilities_adjust_raises_options_to_what_a_back_end_needs_and_no_further():
+    """A back-end's declared needs lift the options (band, samples) but never lower them, and a
+    back-end without custom derivatives gets no structured derivatives; no needs, no change."""
+    from hexopt.trajopt.backends.backend import Capabilities
+
+    base = TrajoptOptions(dynamics_samples=1, stance_position_tolerance=0.0)
+    plain = Capabilities(custom_derivatives=True, iteration_callback=True, stagewise_hessian=False)
+    assert plain.adjust(base) is base
+    needy = Capabilities(
+        custom_derivatives=False,
+        iteration_callback=False,
+        stagewise_hessian=True,
+        stance_band=1e-4,
+        min_dynamics_samples=2,
+    )
+    adjusted = needy.adjust(base)
+    assert adjusted.stance_position_tolerance == 1e-4
+    assert adjusted.dynamics_samples == 2
+    assert adjusted.structured_derivatives is False
+    wider = base.with_(stance_position_tolerance=1e-3, dynamics_samples=3)
+    assert needy.adjust(wider).stance_position_tolerance == 1e-3
+    assert needy.adjust(wider).dynamics_samples == 3

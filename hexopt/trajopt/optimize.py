@@ -208,13 +208,7 @@ def prepare_problem(
         twin = SymbolicTwin(robot)
     mu = plan.mu if options.mu is None else options.mu
     needs = backend_for(options).capabilities_for(options)
-    if needs.stance_band > options.stance_position_tolerance:
-        options = options.with_(stance_position_tolerance=needs.stance_band)
-    if needs.min_dynamics_samples > options.dynamics_samples:
-        options = options.with_(dynamics_samples=needs.min_dynamics_samples)
-    if options.structured_derivatives and not needs.custom_derivatives:
-        # the back-end differentiates the NLP graph itself: no kernels to build (or compile)
-        options = options.with_(structured_derivatives=False)
+    options = needs.adjust(options)
     stagewise = needs.stagewise_hessian
     nlp = build_nlp(robot, twin, terrain, schedule, guess, options, mu, stagewise_hessian=stagewise)
     times["build"] = time.perf_counter() - start

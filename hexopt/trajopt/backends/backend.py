@@ -38,6 +38,22 @@ class Capabilities:
     stance_band: float = 0.0
     min_dynamics_samples: int = 0
 
+    def adjust(self, options: TrajoptOptions) -> TrajoptOptions:
+        """``options`` as the transcription for this back-end needs them.
+
+        At least :attr:`stance_band` and :attr:`min_dynamics_samples`; no structured
+        derivatives for a back-end that differentiates the NLP graph itself (so no kernels are
+        built or compiled for nothing).
+        """
+        changes: dict[str, Any] = {}
+        if self.stance_band > options.stance_position_tolerance:
+            changes["stance_position_tolerance"] = self.stance_band
+        if self.min_dynamics_samples > options.dynamics_samples:
+            changes["dynamics_samples"] = self.min_dynamics_samples
+        if options.structured_derivatives and not self.custom_derivatives:
+            changes["structured_derivatives"] = False
+        return options.with_(**changes) if changes else options
+
 
 class Backend(ABC):
     """One NLP solver reached through CasADi ``nlpsol``."""
