@@ -14,6 +14,14 @@ settings.load_profile("hexopt")
 
 
 @pytest.fixture(scope="session")
+def robot():
+    """The shipped Snake Monster, loaded once per session (tests only read it)."""
+    from hexopt.robot import load_robot
+
+    return load_robot("snake_monster")
+
+
+@pytest.fixture(scope="session")
 def walk():
     """A real two-step tripod walk (swing phases) from the optimiser, solved once per session.
 

@@ -6,14 +6,8 @@ from hypothesis import strategies as st
 from hexopt.footsteps.body_qp import com_xy, feet_in_base, refine_body_pose, rotation_zyx
 from hexopt.footsteps.support import stability_margin
 from hexopt.footsteps.walker import LegGeometry
-from hexopt.robot import load_robot
 
 TRIPOD_A = np.array([True, False, True, False, True, False])
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

@@ -14,15 +14,9 @@ from hexopt.pipeline.replay_stage import (
     replay_in_memory,
     replay_verdict,
 )
-from hexopt.robot import load_robot
 from hexopt.terrain import HeightMap, make_terrain
 from hexopt.trajopt.standard_plans import tripod_walk_plan
 from hexopt.trajopt.static import standing_trajectory
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 def test_replay_stage_runs_in_memory_then_writes_the_replay_files(robot, tmp_path):

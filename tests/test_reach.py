@@ -6,12 +6,6 @@ from hypothesis import strategies as st
 from hexopt.errors import ConfigError
 from hexopt.footsteps.reach import ReachMap
 from hexopt.footsteps.walker import LegGeometry
-from hexopt.robot import load_robot
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

@@ -6,16 +6,10 @@ import numpy as np
 import pytest
 
 from hexopt.learning.reinforcement.walks import plan_and_walk, simulate_walk
-from hexopt.robot import load_robot
 from hexopt.sim.stepping import SteppingEnv
 from hexopt.terrain import generators
 
 pytestmark = pytest.mark.slow  # two plans walked in MuJoCo: ~30 s
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

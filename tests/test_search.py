@@ -18,15 +18,9 @@ from hexopt.footsteps.step_length import StepLengths
 from hexopt.footsteps.walker import LegGeometry
 from hexopt.gait import GaitOptions, make_gait
 from hexopt.paths import problems_dir
-from hexopt.robot import load_robot
 from hexopt.terrain import make_terrain
 
 MARGIN = 0.02
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

@@ -23,11 +23,6 @@ REPLAY_FILES = {"replay.npz", "replay.json", "replay.png", "replay.gif"}
 
 
 @pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
-
-
-@pytest.fixture(scope="module")
 def standing(robot):
     return standing_trajectory(robot, make_terrain("flat", length=1.0, width=1.0), duration=1.0)
 

@@ -10,14 +10,8 @@ from hexopt.footsteps.walker import LegGeometry
 from hexopt.gait.options import GaitOptions
 from hexopt.gait.schedule import make_gait
 from hexopt.learning.reinforcement.episodes import LEARNER_PLANNER
-from hexopt.robot import load_robot
 from hexopt.sim.stepping import StepCommand, SteppingEnv, SteppingOptions, StepSimulator
 from hexopt.terrain import generators
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 def _first_step(robot, terrain):

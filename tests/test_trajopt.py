@@ -7,7 +7,6 @@ from hexopt.cli import main
 from hexopt.io.terrain_file import save_terrain
 from hexopt.io.trajectory_file import load_trajectory
 from hexopt.pipeline.trajectory import optimize_to_folder
-from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
@@ -15,11 +14,6 @@ from hexopt.trajopt.standard_plans import tripod_walk_plan
 from hexopt.verify import verify_trajectory
 
 FAST = TrajoptOptions(knots_per_phase=4)
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

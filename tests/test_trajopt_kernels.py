@@ -1,15 +1,8 @@
-import pytest
-
-from hexopt.robot import SymbolicTwin, load_robot
+from hexopt.robot import SymbolicTwin
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.kernel_cache import entry_for
 from hexopt.trajopt.kernels import COMPILED_FIELDS, symbolic_kernels
 from hexopt.trajopt.options import CostWeights, TrajoptOptions
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 def _keys(robot, terrain, options):

@@ -8,7 +8,6 @@ from hexopt.cli import main
 from hexopt.errors import ConfigError
 from hexopt.io.terrain_file import save_terrain
 from hexopt.pipeline.trajectory import REJECTED_NAME, optimize_and_verify, verify_result
-from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
@@ -19,11 +18,6 @@ from hexopt.trajopt.stitching import RecedingResult
 
 #: 4 phases in windows of 3 overlapping by 1: windows 0-2 (keeps 0-1) and 2-3.
 TWO_WINDOWS = TrajoptOptions(knots_per_phase=4, window_phases=3, overlap_phases=1)
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

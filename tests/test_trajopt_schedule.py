@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 
 from hexopt.errors import ConfigError
-from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.guess import initial_guess, static_forces
 from hexopt.trajopt.schedule import (
@@ -12,11 +11,6 @@ from hexopt.trajopt.schedule import (
     touchdown,
 )
 from hexopt.trajopt.standard_plans import tripod_walk_plan
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

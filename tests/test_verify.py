@@ -2,15 +2,9 @@ import numpy as np
 import pytest
 
 from hexopt.io.trajectory_file import write_trajectory
-from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.static import standing_trajectory
 from hexopt.verify import verify_trajectory
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")

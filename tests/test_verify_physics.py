@@ -8,18 +8,12 @@ import pytest
 
 from hexopt.errors import ConfigError
 from hexopt.io.trajectory_file import write_trajectory
-from hexopt.robot import load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.static import standing_trajectory
 from hexopt.verify import verify_trajectory
 from hexopt.verify.physics import DEFAULTS, PhysicsLimits, reconcile
 from hexopt.verify.provenance import stamp
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("snake_monster")
 
 
 @pytest.fixture(scope="module")
