@@ -23,11 +23,35 @@ from hexopt.trajopt.ground import ground_data_function
 from hexopt.trajopt.kernels import StageKernels
 
 
-def _shift_pair(first: list[Any], second: list[Any], nw: int) -> Any:
-    """Place blocks ``first[k]`` at block column k and ``second[k]`` at k+1; sum them."""
-    rows = first[0].shape[0] * len(first)
-    zero = ca.MX(rows, nw)
-    return ca.horzcat(ca.diagcat(*first), zero) + ca.horzcat(zero, ca.diagcat(*second))
+def _block_triplets(
+    sparsity: ca.Sparsity, blocks: int, row_step: int, col_step: int, row_start: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Global ``(rows, cols)`` of the nonzeros of ``blocks`` mapped copies of a kernel output.
+
+    Copy ``j`` sits at rows ``row_start + j·row_step`` and columns ``j·col_step``; the order is
+    that of the nonzeros of the mapped output (copy by copy, each in CCS order).
+    """
+    r, c = (np.asarray(v, dtype=np.int64) for v in sparsity.get_triplet())
+    j = np.repeat(np.arange(blocks), r.size)
+    return row_start + np.tile(r, blocks) + j * row_step, np.tile(c, blocks) + j * col_step
+
+
+def _summed(
+    rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]
+) -> tuple[ca.Sparsity, ca.DM]:
+    """The sparsity of the entries ``(rows, cols)`` and the 0/1 matrix summing into its nonzeros.
+
+    ``nonzeros = S @ values`` adds up values that land on the same entry (the diagonal blocks
+    that a knot and its two intervals share); a value whose row is negative is left out.
+    """
+    kept = np.flatnonzero(rows >= 0)
+    linear = cols[kept] * shape[0] + rows[kept]  # CCS order: by column, then row
+    unique, where = np.unique(linear, return_inverse=True)
+    sparsity = ca.Sparsity.triplet(
+        shape[0], shape[1], (unique % shape[0]).tolist(), (unique // shape[0]).tolist()
+    )
+    summing = sps.csc_matrix((np.ones(kept.size), (where, kept)), shape=(unique.size, rows.size))
+    return sparsity, ca.DM(summing)
 
 
 @dataclass(frozen=True)
@@ -112,13 +136,8 @@ class Assembly:
         G_k, J_k = k.knot_jac.map(n)(W, P, t_k)
         G_i, J_i = k.interval_jac.map(n - 1)(W0, W1, PI, t_i)
         g = ca.vertcat(ca.vec(G_k), ca.vec(G_i))[self.index]
-        ji = ca.horzsplit(J_i, 2 * nw)
-        jac_all = ca.vertcat(
-            ca.diagcat(*ca.horzsplit(J_k, nw)),
-            _shift_pair([b[:, :nw] for b in ji], [b[:, nw:] for b in ji], nw),
-        )
         out["jac_g"] = ca.Function(
-            "nlp_jac_g", [w, p], [g, jac_all[self.index, :]], ["x", "p"], ["g", "jac_g_x"]
+            "nlp_jac_g", [w, p], [g, self._jacobian(J_k, J_i, nw)], ["x", "p"], ["g", "jac_g_x"]
         )
         if k.knot_hess is None or k.interval_hess is None:
             return out
@@ -134,19 +153,38 @@ class Assembly:
         lam_kk = ca.reshape(lam_all[: n_k * n], n_k, n)
         lam_ii = ca.reshape(lam_all[n_k * n :], n_i, n - 1)
         t_k2, t_i2 = self.terrain_data(W, 2)
-        hk = ca.horzsplit(k.knot_hess.map(n)(W, P, t_k2, lam_f * kw, lam_kk), nw)
-        hi = ca.horzsplit(k.interval_hess.map(n - 1)(W0, W1, PI, t_i2, lam_f * rw, lam_ii), 2 * nw)
-        diag_i = ca.diagcat(*[b[:nw, :nw] for b in hi], ca.MX(nw, nw)) + ca.diagcat(
-            ca.MX(nw, nw), *[b[nw:, nw:] for b in hi]
+        H_k = k.knot_hess.map(n)(W, P, t_k2, lam_f * kw, lam_kk)
+        H_i = k.interval_hess.map(n - 1)(W0, W1, PI, t_i2, lam_f * rw, lam_ii)
+        # the kernels give upper triangles; an interval's block spans its two knots' variables,
+        # so every kernel entry lands in the upper triangle, shared diagonal blocks summed
+        rows_k, cols_k = _block_triplets(k.knot_hess.sparsity_out(0), n, nw, nw)
+        rows_i, cols_i = _block_triplets(k.interval_hess.sparsity_out(0), n - 1, nw, nw)
+        sparsity, summing = _summed(
+            np.concatenate([rows_k, rows_i]), np.concatenate([cols_k, cols_i]), (nw * n, nw * n)
         )
-        upper = ca.diagcat(*[b[:nw, nw:] for b in hi])
-        off = ca.vertcat(ca.horzcat(ca.MX((n - 1) * nw, nw), upper), ca.MX(nw, n * nw))
-        hess = ca.diagcat(*hk) + diag_i + off + off.T
+        hess = ca.MX(sparsity, ca.mtimes(summing, ca.vertcat(H_k.nz[:], H_i.nz[:])))
         out["hess_lag"] = ca.Function(
             "nlp_hess_l",
             [w, p, lam_f, lam_g],
-            [ca.triu(hess)],
+            [hess],
             ["x", "p", "lam_f", "lam_g"],
             ["triu_hess_gamma_x_x"],
         )
         return out
+
+    def _jacobian(self, J_k: Any, J_i: Any, nw: int) -> Any:
+        """The constraint Jacobian (rows in ``g`` order) from the mapped kernels' Jacobians."""
+        k, n = self.kernels, self.n
+        n_k = k.knot_jac.size1_out(0)
+        rows_k, cols_k = _block_triplets(k.knot_jac.sparsity_out(1), n, n_k, nw)
+        rows_i, cols_i = _block_triplets(
+            k.interval_jac.sparsity_out(1), n - 1, k.interval_jac.size1_out(0), nw, n_k * n
+        )
+        position = np.full(n_k * n + k.interval_jac.size1_out(0) * (n - 1), -1)
+        position[np.asarray(self.index)] = np.arange(len(self.index))  # row of g per kernel row
+        sparsity, summing = _summed(
+            position[np.concatenate([rows_k, rows_i])],
+            np.concatenate([cols_k, cols_i]),
+            (len(self.index), nw * n),
+        )
+        return ca.MX(sparsity, ca.mtimes(summing, ca.vertcat(J_k.nz[:], J_i.nz[:])))
