@@ -135,3 +135,35 @@ def test_ctrl_c_stops_hexopt_plan_within_five_seconds(tmp_path):
     assert "Traceback" not in text
     assert not out.exists() and not out.parent.exists()
     assert not [p for p in tmp_path.iterdir()], list(tmp_path.iterdir())
+
+
+@pytest.mark.solvers
+def test_ctrl_c_stops_a_solver_without_iteration_callback_within_two_seconds(robot):
+    """fatrop never calls back into Python, so it solves in a child process that the first
+    Ctrl-C kills: a real SIGINT 1 s into a solve that would run for many seconds (a tolerance it
+    cannot reach, 1000 iterations) raises KeyboardInterrupt within 2 s and leaves no process."""
+    import multiprocessing
+
+    from hexopt.terrain.registry import make_terrain
+    from hexopt.trajopt.optimize import prepare_problem
+    from hexopt.trajopt.options import TrajoptOptions
+    from hexopt.trajopt.solvers import make_solver, run_solver
+    from hexopt.trajopt.standard_plans import tripod_walk_plan
+
+    flat = make_terrain("flat", length=1.2, width=1.0)
+    plan = tripod_walk_plan(robot, flat, n_steps=2, step_length=0.06)
+    options = TrajoptOptions(
+        solver="fatrop", knots_per_phase=4, diagnose=False, max_iter=1000, tolerance=1e-14
+    )
+    prepared = prepare_problem(plan, flat, robot, options)
+    solver, setup = make_solver(prepared.nlp, options)
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_solver(solver, prepared.nlp, options, setup)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 3.0
+    assert multiprocessing.active_children() == []

@@ -112,7 +112,7 @@ def optimize_timed(
 
     Returns:
         The :class:`~hexopt.trajopt.optimize.TrajoptResult` and the CPU time of the solve
-        alone (user + system, this process) [s].
+        alone (user + system, with the child process a back-end may solve in) [s].
     """
     from hexopt.trajopt.optimize import finish, prepare_problem
     from hexopt.trajopt.solvers import make_solver, run_solver
@@ -120,10 +120,8 @@ def optimize_timed(
     prepared = prepare_problem(plan, terrain, robot, options)
     solver, setup_s = make_solver(prepared.nlp, options, progress.iteration)
     before_solve()
-    start = time.process_time()
     out = run_solver(solver, prepared.nlp, options, setup_s)
-    solve_cpu_s = time.process_time() - start
-    return finish(prepared, out, robot, terrain, options), solve_cpu_s
+    return finish(prepared, out, robot, terrain, options), out.solve_cpu_time
 
 
 def solve(configuration: SolverConfiguration, problem_path: Path, out_dir: Path) -> dict[str, Any]:

@@ -21,6 +21,11 @@ their status, never a false success.
 
 from __future__ import annotations
 
+import math
+import multiprocessing
+import os
+import resource
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -31,7 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexopt.errors import HexoptError, SolverNotFoundError
-from hexopt.interrupt import deferred_interrupt
+from hexopt.interrupt import deferred_interrupt, interrupt_requested
 from hexopt.trajopt.backends import BACKENDS, backend_for
 from hexopt.trajopt.blas import set_solver_blas_threads
 from hexopt.trajopt.options import QP_SOLVERS, SOLVERS, TrajoptOptions
@@ -61,6 +66,8 @@ class SolverOutput:
         setup_time: Time to create the solver [s] (CasADi code generation, expansion).
         solve_time: Wall time of the solve [s].
         stats: The back-end's statistics (JSON-ready subset).
+        solve_cpu_time: CPU time of the solve [s], user + system, of this process and of the
+            child process a back-end without iteration callback solves in.
 
     """
 
@@ -73,6 +80,7 @@ class SolverOutput:
     setup_time: float
     solve_time: float
     stats: dict[str, Any] = field(default_factory=dict)
+    solve_cpu_time: float = float("nan")
 
 
 def available_solvers() -> list[str]:
@@ -172,25 +180,104 @@ def run_solver(
     set_solver_blas_threads(options.linear_solver_threads)
     scale = getattr(solver, "hexopt_scale", None)
     s = np.ones(nlp.w0.size) if scale is None else scale
-    start = time.perf_counter()
-    try:
-        with deferred_interrupt():
-            sol = solver(x0=nlp.w0 / s, lbx=nlp.lbw / s, ubx=nlp.ubw / s, lbg=nlp.lbg, ubg=nlp.ubg)
-        w = np.asarray(sol["x"]).ravel() * s
-        objective = float(sol["f"])
-    except RuntimeError as error:  # a back-end that throws instead of returning a status
-        w = np.full(nlp.w0.shape, np.nan)
-        objective = float("nan")
-        status_error = str(error).splitlines()[0]
-    else:
-        status_error = ""
-    elapsed = time.perf_counter() - start
-    stats = solver.stats()
+    args = {"x0": nlp.w0 / s, "lbx": nlp.lbw / s, "ubx": nlp.ubw / s, "lbg": nlp.lbg,
+            "ubg": nlp.ubg}  # fmt: skip
+    # a back-end that never calls back cannot be asked to stop: it runs in a child process
+    stoppable = backend_for(options).capabilities_for(options).iteration_callback
+    solve = _solve_here if stoppable or not _can_fork() else _solve_in_child
+    start, cpu_start = time.perf_counter(), _cpu_time()
+    with deferred_interrupt():
+        x, objective, stats, status_error = solve(solver, args)
+    elapsed, cpu = time.perf_counter() - start, _cpu_time() - cpu_start
+    w = np.full(nlp.w0.shape, np.nan) if x is None else x * s
     status = status_error or str(stats.get("return_status", "unknown"))
     success = bool(stats.get("success", False)) and not status_error
     if status.lstrip("-").isdigit():  # fatrop reports a bare return code
         status = f"{'Success' if success else 'Failure'} (return code {status})"
     iterations = int(stats.get("iter_count", -1))
     name = backend_for(options).display_name(options)
-    keep = {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str))}
-    return SolverOutput(name, status, success, iterations, w, objective, setup_time, elapsed, keep)
+    return SolverOutput(
+        name, status, success, iterations, w, objective, setup_time, elapsed, _plain(stats), cpu
+    )
+
+
+def _cpu_time() -> float:
+    """User + system CPU time of this process and its waited-for children [s]."""
+    own, children = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+#: ``(x or None, objective, stats, error)`` of one solve; ``error`` is "" unless it threw.
+Solved = tuple[NDArray[np.float64] | None, float, dict[str, Any], str]
+
+
+def _plain(stats: dict[str, Any]) -> dict[str, Any]:
+    """The JSON-ready part of a solver's statistics."""
+    return {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str))}
+
+
+def _solve_here(solver: ca.Function, args: dict[str, Any]) -> Solved:
+    """Solve in this process (a back-end that throws instead of returning a status: error)."""
+    try:
+        sol = solver(**args)
+    except RuntimeError as error:
+        return None, float("nan"), solver.stats(), str(error).splitlines()[0]
+    return np.asarray(sol["x"]).ravel(), float(sol["f"]), solver.stats(), ""
+
+
+def _can_fork() -> bool:
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+def _child_solve(
+    connection: Any, solver: ca.Function, args: dict[str, Any], cpu_left_s: float | None
+) -> None:
+    if cpu_left_s is not None:  # the parent's CPU-time limit holds for the two together
+        soft = max(1, math.ceil(cpu_left_s))
+        hard = resource.getrlimit(resource.RLIMIT_CPU)[1]
+        if hard != resource.RLIM_INFINITY:
+            soft = min(soft, hard)
+        resource.setrlimit(resource.RLIMIT_CPU, (soft, hard))
+    x, objective, stats, error = _solve_here(solver, args)
+    connection.send((x, objective, _plain(stats), error))
+    connection.close()
+
+
+def _solve_in_child(solver: ca.Function, args: dict[str, Any]) -> Solved:
+    """Solve in a forked child process, waiting for it here so that Ctrl-C can stop it.
+
+    For back-ends without an iteration callback: native code that never returns to Python
+    cannot see the interrupt flag, so the first Ctrl-C kills the child instead (and
+    :func:`~hexopt.interrupt.deferred_interrupt` then raises :class:`KeyboardInterrupt`). A
+    CPU-time limit (``RLIMIT_CPU``) of this process holds for the two together: the child gets
+    what is left, and if it reaches it this process ends by the same signal (``SIGXCPU``).
+    """
+    context = multiprocessing.get_context("fork")
+    receiver, sender = context.Pipe(duplex=False)
+    soft = resource.getrlimit(resource.RLIMIT_CPU)[0]
+    used = resource.getrusage(resource.RUSAGE_SELF)
+    left = None if soft == resource.RLIM_INFINITY else soft - used.ru_utime - used.ru_stime
+    child = context.Process(target=_child_solve, args=(sender, solver, args, left), daemon=True)
+    child.start()
+    sender.close()
+    try:
+        while not receiver.poll(0.05):
+            if interrupt_requested() or not child.is_alive():
+                break
+        if receiver.poll():
+            result: Solved = receiver.recv()
+            return result
+    finally:
+        if child.is_alive():
+            child.kill()
+        child.join()
+        receiver.close()
+    if interrupt_requested():
+        return None, float("nan"), {}, "interrupted"
+    if child.exitcode == -signal.SIGXCPU:  # the limit holds for both: end as the kernel would
+        signal.signal(signal.SIGXCPU, signal.SIG_DFL)
+        os.kill(os.getpid(), signal.SIGXCPU)
+    return None, float("nan"), {}, f"the solver's process ended with exit code {child.exitcode}"

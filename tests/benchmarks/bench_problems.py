@@ -44,7 +44,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     """Plan problem ``name`` and solve its NLP with ``changes`` to its [trajopt] settings."""
     import tempfile
-    import time
     from pathlib import Path
 
     from hexopt.io.trajectory_file import write_trajectory
@@ -65,9 +64,8 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
     options = problem.trajopt.with_(diagnose=False, **changes)
     prepared = prepare_problem(plan, terrain, robot, options)
     solver, setup = make_solver(prepared.nlp, options)
-    cpu = time.process_time()
     out = run_solver(solver, prepared.nlp, options, setup)
-    cpu = time.process_time() - cpu
+    cpu = out.solve_cpu_time
     result = finish(prepared, out, robot, terrain, options)
     with tempfile.TemporaryDirectory() as folder:
         path = write_trajectory(Path(folder) / "trajectory.npz", result.trajectory)

@@ -25,7 +25,6 @@ import resource
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
@@ -128,9 +127,8 @@ def _one_solve(name: str, lever: str, plan: Any, terrain: Any, robot: Any, args:
         solver, setup = make_solver(prepared.nlp, options)
     except Exception as error:  # noqa: BLE001 - a back-end that cannot run is a result
         return {"skipped": f"{type(error).__name__}: {str(error).splitlines()[0]}"}
-    cpu = time.process_time()
     out = run_solver(solver, prepared.nlp, options, setup)
-    cpu = time.process_time() - cpu
+    cpu = out.solve_cpu_time
     result = finish(prepared, out, robot, terrain, options)
     with tempfile.TemporaryDirectory() as folder:
         path = write_trajectory(Path(folder) / "trajectory.npz", result.trajectory)
