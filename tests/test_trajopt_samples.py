@@ -86,6 +86,26 @@ def test_sample_forces_are_zero_on_feet_not_down_over_the_interval(daisy):
         assert {names[j].block for j in range(g.start, g.stop)} <= {"swing_force_zero", "free"}
 
 
+def test_guess_sample_forces_carry_the_weight_on_every_interval(daisy):
+    """At the initial guess every sample of every interval has the robot's weight on the feet
+    loaded over the interval, with no moment about the centre of mass of the configuration the
+    sample ends at: also on a phase's last interval, where the next knot already loads the other
+    tripod (interpolating towards its forces would leave the weight unsupported)."""
+    robot, _, _, data, form = daisy
+    _, _, w0, _ = form.variables(data)
+    nw, nv, nf, m = form.dims.nw, robot.nv, form.dims.nf, form.dims.force_samples
+    s = data.schedule
+    phase_ends = 0
+    for k in range(s.n - 1):
+        g = w0[k * nw + 3 * nv + 3 * nf : (k + 1) * nw].reshape(m, nf, 3) * data.weight
+        np.testing.assert_allclose(g.sum(axis=1)[:, 2], data.weight, rtol=1e-9)
+        assert not g[:, ~s.loaded[k]].any()
+        feet, com = s.footholds[k + 1], robot.com(data.guess.q[k + 1])
+        np.testing.assert_allclose(np.cross(feet - com, g[-1]).sum(axis=0), 0.0, atol=1e-9)
+        phase_ends += int(not np.array_equal(s.loaded[k], s.loaded[k + 1]))
+    assert phase_ends > 0  # the case of the defect is exercised
+
+
 def test_no_samples_is_the_knot_only_formulation(daisy):
     """dynamics_samples = 0 gives the knot-only NLP: no sample forces, no sample rows."""
     robot, _, _, data, _ = daisy

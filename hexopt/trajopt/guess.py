@@ -30,7 +30,11 @@ class InitialGuess:
         q: ``[N, nq]`` configurations (body from the plan, legs by IK).
         v: ``[N, nv]`` finite-difference velocities (zero at both ends).
         a: ``[N, nv]`` finite-difference accelerations.
-        forces: ``[N, nf, 3]`` static force distribution over the stance feet [N].
+        forces: ``[N, nf, 3]`` static force distribution over the loaded feet [N].
+        interval_end_forces: ``[N - 1, nf, 3]`` the static forces at the end of each interval
+            (the configuration ``q[k+1]``) on the feet loaded over it (``loaded[k]``) [N]. On
+            the last interval of a phase these differ from ``forces[k+1]``, which rest on the
+            next phase's feet.
         unreachable: ``(knot, leg)`` pairs whose IK target was out of reach.
 
     """
@@ -39,6 +43,7 @@ class InitialGuess:
     v: NDArray[np.float64]
     a: NDArray[np.float64]
     forces: NDArray[np.float64]
+    interval_end_forces: NDArray[np.float64]
     unreachable: tuple[tuple[int, str], ...]
 
 
@@ -98,9 +103,13 @@ def initial_guess(robot: Robot, schedule: KnotSchedule) -> InitialGuess:
     a = np.zeros((n, model.nv))
     a[:-1] = np.diff(v, axis=0) / dt[:, None]
     forces = np.zeros((n, len(robot.leg_names), 3))
+    end_forces = np.zeros((n - 1, len(robot.leg_names), 3))
     weight = robot.mass * GRAVITY
+    loaded, coms = schedule.loaded, [robot.com(q_k) for q_k in q]
     for k in range(n):
-        stance = np.flatnonzero(schedule.loaded[k])
-        feet = schedule.footholds[k, stance]
-        forces[k, stance] = static_forces(feet, robot.com(q[k]), weight)
-    return InitialGuess(q, v, a, forces, tuple(unreachable))
+        feet = np.flatnonzero(loaded[k])
+        forces[k, feet] = static_forces(schedule.footholds[k, feet], coms[k], weight)
+        if k < n - 1:
+            ends = schedule.footholds[k + 1, feet]
+            end_forces[k, feet] = static_forces(ends, coms[k + 1], weight)
+    return InitialGuess(q, v, a, forces, end_forces, tuple(unreachable))

@@ -174,11 +174,20 @@ class SampleForceZero(VariableBound):
 
 
 def sample_force_guess(data: ProblemData, k: int, samples: int) -> np.ndarray:
-    """Initial sample forces of interval ``k`` [m·g]: the knot guesses linearly interpolated."""
+    """Initial sample forces of interval ``k`` [m·g]: linear from the knot's guess to the end's.
+
+    The end of the interval carries the guess's
+    :attr:`~hexopt.trajopt.guess.InitialGuess.interval_end_forces` (the static forces of the
+    feet loaded over the interval), or the next knot's forces where that knot loads the same
+    feet (equal in the plan's guess; a receding window's overlap brings solved ones there).
+    The next knot's forces alone would be zero on every loaded foot at the end of a phase's
+    last interval, where the next knot already loads the other feet.
+    """
     s, forces = data.schedule, data.guess.forces / data.weight
     if k == s.n - 1 or samples == 0:
         return np.zeros(3 * s.contact.shape[1] * samples)
     loaded = s.loaded[k][:, None]
-    return np.concatenate([np.where(loaded, (1 - j / samples) * forces[k]
-                                    + j / samples * forces[k + 1], 0.0).ravel()
-                           for j in range(1, samples + 1)])  # fmt: skip
+    same_feet = bool(np.array_equal(s.loaded[k], s.loaded[k + 1]))
+    end = forces[k + 1] if same_feet else data.guess.interval_end_forces[k] / data.weight
+    return np.concatenate([np.where(loaded, (1 - j / samples) * forces[k] + j / samples * end,
+                                    0.0).ravel() for j in range(1, samples + 1)])  # fmt: skip
