@@ -10,7 +10,9 @@ from hexopt.comparison.configurations import (
     all_configurations,
     select_configurations,
 )
+from hexopt.comparison.results_csv import read_results
 from hexopt.errors import ConfigError
+from hexopt.paths import REPO_ROOT
 from hexopt.trajopt.options import TrajoptOptions
 
 
@@ -25,13 +27,25 @@ def test_default_list_is_the_documented_default_and_includes_a_peer():
 
 
 def test_configurations_known_not_to_converge_carry_a_cpu_limit_of_their_own():
-    """fatrop, sqpmethod/qpOASES and CSQP are capped; IPOPT (exact Hessian) and Box-FDDP are
-    limited only by the sweep."""
+    """sqpmethod (qpOASES, OSQP, HPIPM), L-BFGS and CSQP are capped; IPOPT (exact Hessian) and
+    Box-FDDP are limited only by the sweep."""
     known = all_configurations()
-    for name in ("fatrop", "sqpmethod-qpoases", "mim-csqp"):
+    for name in ("sqpmethod-qpoases", "sqpmethod-osqp", "sqpmethod-hpipm", "ipopt-lbfgs"):
         assert known[name].cpu_limit_s is not None and known[name].cpu_limit_s > 0
+    assert known["mim-csqp"].cpu_limit_s is not None and known["mim-csqp"].cpu_limit_s > 0
     for name in ("ipopt-amd", "ipopt-auto", "crocoddyl-boxfddp"):
         assert known[name].cpu_limit_s is None
+
+
+def test_fatrop_cap_is_a_backstop_above_its_published_solves():
+    """fatrop converges on the shipped problems: its own CPU cap (what stops a hang, as it
+    reports no iterations) is at least twice the longest solve CPU time of the converged fatrop
+    runs in the published comparison (docs/data/solver_comparison_results.csv)."""
+    runs = read_results(REPO_ROOT / "docs" / "data" / "solver_comparison_results.csv")
+    solves = [r.solve_cpu_s for r in runs if r.solver == "fatrop" and r.converged]
+    assert solves, "the published comparison has no converged fatrop run"
+    cap = all_configurations()["fatrop"].cpu_limit_s
+    assert cap is not None and cap >= 2 * max(solves)
 
 
 def test_unknown_name_is_one_clear_error_listing_the_known_ones():

@@ -3,8 +3,10 @@
 A configuration is either a CasADi back-end of :mod:`hexopt.trajopt` (overrides applied to the
 problem's own ``[trajopt]`` options) or a peer outside CasADi
 (:mod:`hexopt.comparison.peers`). A configuration known not to converge on the shipped
-problems carries an iteration cap and a CPU-time limit of its own (:attr:`cpu_limit_s`), so a
-sweep records the status it reaches without spending the full budget on it. Configurations
+problems carries a CPU-time limit of its own for the solve (:attr:`cpu_limit_s`), so a sweep
+records the status it reaches without spending the full budget on it; fatrop, which converges
+but has no iteration callback, carries one set well above its measured solve times, so that
+only a hang stops it. The measurements are in ``docs/solver-comparison.md``. Configurations
 that this installation cannot run are kept and say why (:attr:`SolverConfiguration.unavailable`):
 a sweep records them as runs with status ``unavailable``, never drops them silently.
 """
@@ -32,8 +34,9 @@ class SolverConfiguration:
         description: One line for the summary.
         unavailable: Why this installation cannot run it (empty when it can).
         cpu_limit_s: CPU-time limit of this configuration's solve [s] (from the moment the
-            solver is set up), for configurations known not to converge; ``None``: only the
-            sweep's limit on the whole run.
+            solver is set up), for configurations known not to converge or, above their
+            measured solve times, as a backstop; ``None``: only the sweep's limit on the whole
+            run.
     """
 
     name: str
@@ -82,8 +85,8 @@ def _hpipm() -> SolverConfiguration:
             "adapter passes it the stage structure)"
         )
     overrides = {"solver": "sqpmethod", "qp_solver": "hpipm"} if not reason else {}
-    # capped like the other SQP runs: from the initial guess its QPs are not solved (see
-    # hexopt.trajopt.backends.sqpmethod_)
+    # capped like the other SQP runs: from the initial guess HPIPM does not solve its QPs (see
+    # hexopt.trajopt.backends.sqpmethod_); on `flat` 7 SQP iterations in 60 s of solve CPU
     return SolverConfiguration(
         "sqpmethod-hpipm", "casadi", overrides, "SQP, HPIPM QPs (structure-exploiting IPM)",
         reason, cpu_limit_s=30.0,
@@ -103,15 +106,19 @@ def all_configurations() -> dict[str, SolverConfiguration]:
         _casadi("ipopt-pord", "IPOPT + MUMPS, PORD ordering", linear_solver_ordering="pord"),
         _casadi("ipopt-gauss-newton", "IPOPT + MUMPS (AMD), Gauss-Newton Hessian of the costs",
                 hessian="gauss_newton"),
-        # 300 iterations (its limit) without converging on a 15 cm walk: capped
+        # 300 iterations (its limit) without converging on a 15 cm walk (measured before
+        # variable scaling and compiled kernels; not re-measured since): capped
         _casadi("ipopt-lbfgs", "IPOPT + MUMPS (AMD), limited-memory (L-BFGS) Hessian",
                 hessian="limited_memory", cpu_limit_s=30.0),
-        # 300 iterations without converging on a 15 cm walk (17 s of CPU): capped
+        # converges and verifies (stance band, two dynamics samples): on `flat` 62 iterations in
+        # 50 s of solve CPU; it reports no iterations, so this cap is what stops a hang
         _casadi("fatrop", "fatrop (structure-exploiting interior point)", solver="fatrop",
-                cpu_limit_s=30.0),
-        # not one SQP iteration done in 90 s of CPU on a 15 cm walk: capped
+                cpu_limit_s=300.0),
+        # not one SQP iteration done in 60 s of solve CPU on `flat` (dense active set): capped
         _casadi("sqpmethod-qpoases", "SQP, qpOASES QPs (active set)", solver="sqpmethod",
                 qp_solver="qpoases", cpu_limit_s=15.0),
+        # the first QP not solved in 60 s of solve CPU on `flat` (OSQP's inexact QPs keep SQP
+        # from converging where it gets that far, see hexopt.trajopt.backends.sqpmethod_): capped
         _casadi("sqpmethod-osqp", "SQP, OSQP QPs (ADMM)", solver="sqpmethod", qp_solver="osqp",
                 cpu_limit_s=30.0),
         _hpipm(),
