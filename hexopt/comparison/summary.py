@@ -87,7 +87,7 @@ def _limits(options: Any) -> str:
         {(c.name, c.cpu_limit_s) for c in options.configurations if c.cpu_limit_s is not None}
     )
     own = "; ".join(f"{name} {limit:g} s" for name, limit in configured)
-    own = f" (for the solve of the configurations known not to converge: {own})" if own else ""
+    own = f" (the configurations' own limits for their solve: {own})" if own else ""
     return (
         f"Limits per run in the last invocation: CPU time {options.cpu_limit_s:g} s{own}"
         + f", wall time {options.timeout_s:g} s (a backstop). A resumed sweep keeps earlier "
