@@ -110,10 +110,11 @@ def all_configurations() -> dict[str, SolverConfiguration]:
         # variable scaling and compiled kernels; not re-measured since): capped
         _casadi("ipopt-lbfgs", "IPOPT + MUMPS (AMD), limited-memory (L-BFGS) Hessian",
                 hessian="limited_memory", cpu_limit_s=30.0),
-        # converges and verifies (stance band, two dynamics samples): on `flat` 62 iterations in
-        # 50 s of solve CPU; it reports no iterations, so this cap is what stops a hang
+        # converges and verifies (stance band, two dynamics samples) on 12 of the 13 shipped
+        # problems, in 46-154 s of solve CPU (62-232 iterations); it reports no
+        # iterations, so this cap, about 3 times the longest solve, is what stops a hang
         _casadi("fatrop", "fatrop (structure-exploiting interior point)", solver="fatrop",
-                cpu_limit_s=300.0),
+                cpu_limit_s=450.0),
         # not one SQP iteration done in 60 s of solve CPU on `flat` (dense active set): capped
         _casadi("sqpmethod-qpoases", "SQP, qpOASES QPs (active set)", solver="sqpmethod",
                 qp_solver="qpoases", cpu_limit_s=15.0),
