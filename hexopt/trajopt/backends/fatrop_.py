@@ -26,8 +26,11 @@ stage (measured; machine shared, 2 cores):
 
 So fatrop gets the stance positions as a band of ±``STANCE_BAND`` about the footholds
 (:attr:`Capabilities.stance_band`; inequality rows go to its barrier, not its recursion): the
-2-step walk then converges in 75 iterations (9.6 s) and verifies, the 8-step bench in 92
-iterations (39 s of solve) and verifies. IPOPT keeps the equalities (the option's default).
+2-step walk (4 knot intervals a phase) then converges in 75 iterations (9.6 s) and verifies,
+the 8-step bench in 92 iterations (39 s of solve) and verifies, and 12 of the 13 shipped
+problems converge and verify (``docs/solver-comparison.md``). Not every walk: the same 2-step
+walk with the default 6 knot intervals a phase (tutorial 5) stops at 301 iterations and fails
+``stance_foot_velocity``. IPOPT keeps the equalities (the option's default).
 
 It also needs two dynamics samples per interval (:attr:`Capabilities.min_dynamics_samples`):
 with one (the default since the sample at Δt/2 was dropped for IPOPT), the one-step flat walk
