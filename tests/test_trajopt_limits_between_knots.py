@@ -6,6 +6,7 @@ import pytest
 from scipy.optimize import linprog
 
 from hexopt.robot import load_robot
+from hexopt.robot.contact_geometry import pyramid_rows
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
@@ -15,7 +16,9 @@ from hexopt.trajopt.standard_plans import tripod_walk_plan
 def least_torque_ratio(robot, q, v, a, stance, mu, sides, outer):
     """Oracle (an LP, HiGHS): the smallest max |τⱼ|/τⱼ,max over all contact forces of the
     ``stance`` feet that realise the base rows of RNEA(q, v, a) inside a ``sides``-sided
-    pyramid about the vertical, circumscribing the friction cone (``outer``) or inscribed."""
+    pyramid about the vertical: one circumscribing the friction cone (``outer``), or the
+    inscribed one the NLP itself uses (:func:`hexopt.robot.contact_geometry.pyramid_rows`,
+    faces at 0°, 90°, ...; a pyramid turned by half a face would be a different set)."""
     model = robot.model
     data = model.createData()
     gen = pin.rnea(model, data, q, v, a).copy()
@@ -25,11 +28,11 @@ def least_torque_ratio(robot, q, v, a, stance, mu, sides, outer):
            for i in stance]  # fmt: skip
     ns, lim = len(stance), np.asarray(robot.tau_max)
     jt = np.hstack([j.T for j in jac])  # [nv, 3 ns]
-    angles = 2 * np.pi * (np.arange(sides) + 0.5) / sides
-    reach = mu / np.cos(np.pi / sides) if outer else mu
-    faces = np.column_stack(
-        [np.cos(angles), np.sin(angles), -np.full(sides, reach * np.cos(np.pi / sides))]
-    )
+    if outer:
+        angles = 2 * np.pi * (np.arange(sides) + 0.5) / sides
+        faces = np.column_stack([np.cos(angles), np.sin(angles), -np.full(sides, mu)])
+    else:
+        faces = -pyramid_rows(np.array([0.0, 0.0, 1.0]), mu, sides)[1:]
     cone = np.kron(np.eye(ns), faces)  # faces · f <= 0
     # variables [f (3 ns), t]: min t, |gen_j - (Jᵀf)_j| <= t lim_j
     a_ub = np.vstack([
