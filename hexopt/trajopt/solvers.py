@@ -182,8 +182,9 @@ def run_solver(
     s = np.ones(nlp.w0.size) if scale is None else scale
     args = {"x0": nlp.w0 / s, "lbx": nlp.lbw / s, "ubx": nlp.ubw / s, "lbg": nlp.lbg,
             "ubg": nlp.ubg}  # fmt: skip
+    backend = backend_for(options)
     # a back-end that never calls back cannot be asked to stop: it runs in a child process
-    stoppable = backend_for(options).capabilities_for(options).iteration_callback
+    stoppable = backend.capabilities_for(options).iteration_callback
     solve = _solve_here if stoppable or not _can_fork() else _solve_in_child
     start, cpu_start = time.perf_counter(), _cpu_time()
     with deferred_interrupt():
@@ -195,19 +196,19 @@ def run_solver(
     if status.lstrip("-").isdigit():  # fatrop reports a bare return code
         status = f"{'Success' if success else 'Failure'} (return code {status})"
     iterations = int(stats.get("iter_count", -1))
-    name = backend_for(options).display_name(options)
-    return SolverOutput(
-        name, status, success, iterations, w, objective, setup_time, elapsed, _plain(stats), cpu
-    )
+    return SolverOutput(backend.display_name(options), status, success, iterations, w,
+                        objective, setup_time, elapsed, _plain(stats), cpu)  # fmt: skip
+
+
+def _cpu_of(who: int) -> float:
+    """User + system CPU time [s] of ``resource.RUSAGE_SELF`` or ``RUSAGE_CHILDREN``."""
+    usage = resource.getrusage(who)
+    return usage.ru_utime + usage.ru_stime
 
 
 def _cpu_time() -> float:
-    """User + system CPU time of this process and its waited-for children [s]."""
-    own, children = (
-        resource.getrusage(resource.RUSAGE_SELF),
-        resource.getrusage(resource.RUSAGE_CHILDREN),
-    )
-    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+    """CPU time of this process and its waited-for children [s]."""
+    return _cpu_of(resource.RUSAGE_SELF) + _cpu_of(resource.RUSAGE_CHILDREN)
 
 
 #: ``(x or None, objective, stats, error)`` of one solve; ``error`` is "" unless it threw.
@@ -258,8 +259,7 @@ def _solve_in_child(solver: ca.Function, args: dict[str, Any]) -> Solved:
     context = multiprocessing.get_context("fork")
     receiver, sender = context.Pipe(duplex=False)
     soft = resource.getrlimit(resource.RLIMIT_CPU)[0]
-    used = resource.getrusage(resource.RUSAGE_SELF)
-    left = None if soft == resource.RLIM_INFINITY else soft - used.ru_utime - used.ru_stime
+    left = None if soft == resource.RLIM_INFINITY else soft - _cpu_of(resource.RUSAGE_SELF)
     child = context.Process(target=_child_solve, args=(sender, solver, args, left), daemon=True)
     child.start()
     sender.close()
