@@ -22,6 +22,14 @@ def robot():
 
 
 @pytest.fixture(scope="session")
+def flat():
+    """Flat ground, 1.5 m × 1.2 m, for the short walks of the optimiser's tests."""
+    from hexopt.terrain.registry import make_terrain
+
+    return make_terrain("flat", length=1.5, width=1.2)
+
+
+@pytest.fixture(scope="session")
 def walk():
     """A real two-step tripod walk (swing phases) from the optimiser, solved once per session.
 

@@ -17,11 +17,6 @@ FAST = TrajoptOptions(knots_per_phase=4)
 
 
 @pytest.fixture(scope="module")
-def flat():
-    return make_terrain("flat", length=1.5, width=1.2)
-
-
-@pytest.fixture(scope="module")
 def plan(robot, flat):
     return tripod_walk_plan(robot, flat, n_steps=2, step_length=0.08)
 

@@ -8,7 +8,6 @@ from hexopt.cli import main
 from hexopt.errors import ConfigError
 from hexopt.io.terrain_file import save_terrain
 from hexopt.pipeline.trajectory import REJECTED_NAME, optimize_and_verify, verify_result
-from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.optimize import optimize_plan
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.receding import optimize_receding
@@ -18,11 +17,6 @@ from hexopt.trajopt.stitching import RecedingResult
 
 #: 4 phases in windows of 3 overlapping by 1: windows 0-2 (keeps 0-1) and 2-3.
 TWO_WINDOWS = TrajoptOptions(knots_per_phase=4, window_phases=3, overlap_phases=1)
-
-
-@pytest.fixture(scope="module")
-def flat():
-    return make_terrain("flat", length=1.5, width=1.2)
 
 
 @pytest.fixture(scope="module")
