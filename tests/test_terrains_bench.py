@@ -38,3 +38,14 @@ def test_every_level_names_a_family_and_valid_parameters():
     bench = load_bench()
     for family, pinned in bench.LEVELS.values():
         make_family(family, 0, length=1.0, width=0.6, **pinned)
+
+
+def test_default_seeds_are_the_held_out_ones():
+    """The benchmark scores, by default, seeds the default recipe never trains on."""
+    from hexopt.learning.training import FAMILY_MAPS, HELD_OUT_SEED
+
+    bench = load_bench()
+    parser = argparse.ArgumentParser()
+    bench.add_arguments(parser)
+    assert parser.parse_args([]).first_seed == HELD_OUT_SEED
+    assert max(FAMILY_MAPS.values()) <= HELD_OUT_SEED  # training seeds are 0 ... n - 1

@@ -51,7 +51,8 @@ FAMILY_MAPS: dict[str, int] = {
 }
 PATCHES_PER_MAP = 250
 DEM_PATCHES: dict[str, int] = {"jacksboro": 600, "topobathy": 600}
-#: Family maps with seeds from here on are held out of every training set.
+#: Family maps with seeds from here on are held out of every training set; ``hexopt bench
+#: terrains`` scores models from here on.
 HELD_OUT_SEED = 1000
 #: The seed model's recipe (115 templates + generator patches, 11 × 11), for comparisons.
 SEED_RECIPE: dict[str, int] = {

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 from typing import Any
 
@@ -54,7 +55,14 @@ GOAL_X = 1.4
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the benchmark."""
     parser.add_argument("--seeds", type=int, default=20, help="random seeds per level [20]")
-    parser.add_argument("--first-seed", type=int, default=1000, help="first seed [1000]")
+    from hexopt.learning.training import HELD_OUT_SEED
+
+    parser.add_argument(
+        "--first-seed",
+        type=int,
+        default=HELD_OUT_SEED,
+        help=f"first seed [{HELD_OUT_SEED}: the first never trained on]",
+    )
     parser.add_argument("--quick", action="store_true", help="4 levels, 3 seeds")
     parser.add_argument("--levels", nargs="*", default=None, help="only levels containing these")
     parser.add_argument("--model", default="default", help="'default', 'oracle' or a model file")
@@ -186,7 +194,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         names = [n for n in names if any(part in n for part in args.levels)]
     if args.leave_out:
         names = [n for n in names if LEVELS[n][0] == args.leave_out]
+    from hexopt.learning.training import HELD_OUT_SEED
+
     seeds = list(range(args.first_seed, args.first_seed + n_seeds))
+    held_out = args.first_seed >= HELD_OUT_SEED
+    if not held_out:
+        warning = (
+            f"warning: seeds below {HELD_OUT_SEED} are not held out: the default model "
+            "trains on seeds 0 ... n - 1 of every family (FAMILY_MAPS)"
+        )
+        print(warning, file=sys.stderr)
     model = _model(args)
     start = time.perf_counter()
     rows = [run_level(n, model, seeds, args) for n in progress_bar(names, desc="levels")]
@@ -198,6 +215,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     return {
         "model": model.name,
         "seeds": seeds,
+        "seeds_held_out": held_out,
         "stride": args.stride,
         "seconds": time.perf_counter() - start,
         "rows": rows,
