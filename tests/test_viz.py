@@ -256,14 +256,24 @@ def test_joint_plot_marks_limits_and_peak_use(tmp_path, model, traj):
     _look(save_figure(fig, tmp_path / "joints.png"), (500, 400))
 
 
-def test_force_plot_reports_the_friction_margin(tmp_path, traj):
-    """The force figure states min(mu f_n - |f_t|) over stance for each foot."""
+def test_force_plot_reports_the_friction_margin(tmp_path, arrays):
+    """The force figure states min(mu f_n - |f_t|) over the loaded knots of each foot.
+
+    Not over every stance knot: at its lift-off knot a foot is down but carries no force (as
+    the NLP makes it), so the margin there is 0 N for every foot that ever lifts.
+    """
+    contact = np.asarray(arrays["contact"], dtype=bool)[:, 0]
+    loaded = contact & np.r_[contact[1:], True]
+    assert (loaded != contact).any()  # the foot lifts off: the two sets differ
+    forces = np.array(arrays["forces"], dtype=float)
+    forces[contact & ~loaded, 0] = 0.0
+    traj = trajectory_data({**arrays, "forces": forces})
     fig = plot_contact_forces(traj)
     fn, ft = force_decomposition(traj)
-    stance = traj.contact[:, 0]
-    margin = np.min(0.8 * fn[stance, 0] - ft[stance, 0])
-    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
-    assert f"min margin {margin:.1f} N" in texts
+    margin = np.min(0.8 * fn[loaded, 0] - ft[loaded, 0])
+    assert margin > 0.05
+    cone_panel = fig.axes[1]  # row of foot 0: normal force, then cone use
+    assert [t.get_text() for t in cone_panel.texts] == [f"min margin {margin:.1f} N"]
     _look(save_figure(fig, tmp_path / "forces.png"), (500, 400))
 
 

@@ -13,6 +13,7 @@ from matplotlib.patches import Patch
 from numpy.typing import NDArray
 
 from hexopt.errors import OutOfMapError
+from hexopt.verify.verify import loaded_feet
 from hexopt.viz.data import TrajectoryData, swing_intervals
 from hexopt.viz.style import SWING_SHADE, leg_colours, new_figure, paper_style, save_figure
 
@@ -56,7 +57,9 @@ def plot_contact_forces(
     Left column: normal force :math:`f_n = f \cdot n` [N] about the terrain normal under the
     foot. Right column: cone use :math:`\|f_t\| / (\mu f_n)` — 0 is a purely normal push,
     1 (red line) is the edge of the friction cone; the panel states the smallest friction
-    margin :math:`\mu f_n - \|f_t\|` [N] over the stance samples. Swing phases are shaded.
+    margin :math:`\mu f_n - \|f_t\|` [N] over the knots where the foot is loaded (in contact
+    there and at the next knot: at its lift-off knot a foot carries no force by construction,
+    :func:`hexopt.verify.verify.loaded_feet`). Swing phases are shaded.
 
     Args:
         trajectory: Knot arrays of the trajectory (forces in the world frame).
@@ -68,6 +71,7 @@ def plot_contact_forces(
     mu = trajectory.mu if mu is None else float(mu)
     t = trajectory.t
     fn, ft = force_decomposition(trajectory)
+    loaded = loaded_feet(trajectory.contact)
     labels = list(foot_labels or trajectory.foot_names or [f"foot {i}" for i in range(fn.shape[1])])
     colours = leg_colours(len(labels))
     with paper_style():
@@ -90,8 +94,8 @@ def plot_contact_forces(
             axes[i, 1].axhline(1.0, color="#B00020", lw=0.8)
             axes[i, 1].set_ylim(0.0, 1.4)
             axes[i, 1].set_ylabel("cone use", fontsize=7)
-            if stance.any() and np.isfinite(mu):
-                margin = float(np.min(mu * fn[stance, i] - ft[stance, i]))
+            if loaded[:, i].any() and np.isfinite(mu):
+                margin = float(np.min(mu * fn[loaded[:, i], i] - ft[loaded[:, i], i]))
                 axes[i, 1].text(
                     0.99,
                     0.95,
