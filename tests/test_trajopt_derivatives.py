@@ -26,7 +26,7 @@ def _build(problem, **options):
 
 @pytest.fixture(scope="module", params=["sx", "compiled"])
 def nlp(request, problem):
-    return _build(problem, kernels=request.param)
+    return _build(problem, kernels=request.param, hessian="exact")
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +108,8 @@ def test_gauss_newton_hessian_is_the_cost_residuals_jtj(problem):
     full = np.triu(h1) + np.triu(h1, 1).T
     assert np.linalg.eigvalsh(full).min() > -1e-8 * np.abs(full).max()
     nv = nlp.nv
-    exact = _dense(_build(problem, kernels="sx").derivatives["hess_lag"](w, [], sigma, 0 * lam))
+    exact_nlp = _build(problem, kernels="sx", hessian="exact")
+    exact = _dense(exact_nlp.derivatives["hess_lag"](w, [], sigma, 0 * lam))
     a = slice(2 * nv, 3 * nv)  # acceleration of knot 0: cost sqrt(w)·a only
     np.testing.assert_allclose(h1[a, a], exact[a, a], rtol=1e-9, atol=1e-12)
 
@@ -117,3 +118,22 @@ def test_limited_memory_gives_no_hessian(problem):
     """hessian="limited_memory" hands IPOPT no hess_lag (it builds its own L-BFGS model)."""
     nlp = _build(problem, kernels="sx", hessian="limited_memory")
     assert nlp.derivatives is not None and "hess_lag" not in nlp.derivatives
+
+
+@pytest.mark.parametrize("kernels", ["sx", "compiled"])
+def test_switched_hessian_is_gauss_newton_first_then_exact(problem, kernels):
+    """hessian="gauss_newton_then_exact": the first gauss_newton_iterations evaluations give
+    the Gauss–Newton Hessian, every later one the exact Hessian; reset() starts again."""
+    switched = _build(problem, kernels=kernels, gauss_newton_iterations=2)
+    gauss_newton = _build(problem, kernels=kernels, hessian="gauss_newton")
+    exact = _build(problem, kernels=kernels, hessian="exact")
+    w, lam, sigma = _point(switched, 5)
+    h_gn = _dense(gauss_newton.derivatives["hess_lag"](w, [], sigma, lam))
+    h_exact = _dense(exact.derivatives["hess_lag"](w, [], sigma, lam))
+    assert np.abs(h_gn - h_exact).max() > 1e-3 * np.abs(h_exact).max()  # they differ here
+    hess = switched.derivatives["hess_lag"]
+    for expected in (h_gn, h_gn, h_exact, h_exact):  # gauss_newton_iterations = 2
+        np.testing.assert_array_equal(_dense(hess(w, [], sigma, lam)), expected)
+    switched.hessian_switch.reset()
+    np.testing.assert_array_equal(_dense(hess(w, [], sigma, lam)), h_gn)
+    assert exact.hessian_switch is None and gauss_newton.hessian_switch is None

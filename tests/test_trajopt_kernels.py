@@ -28,3 +28,16 @@ def test_options_that_shape_the_expressions_change_the_keys(robot):
     gauss_newton = _keys(robot, flat, TrajoptOptions(hessian="gauss_newton"))
     assert base["knot_hess"] != gauss_newton["knot_hess"]
     assert base["knot_jac"] == gauss_newton["knot_jac"]
+
+
+def test_switched_hessian_shares_the_two_modes_kernels(robot):
+    """gauss_newton_then_exact compiles nothing of its own: its two Hessian kernels are the
+    exact mode's and the Gauss–Newton mode's (same cache entries)."""
+    flat = make_terrain("flat", length=1.5, width=1.0)
+    switched = _keys(robot, flat, TrajoptOptions(hessian="gauss_newton_then_exact"))
+    exact = _keys(robot, flat, TrajoptOptions(hessian="exact"))
+    gauss_newton = _keys(robot, flat, TrajoptOptions(hessian="gauss_newton"))
+    for stage in ("knot", "interval"):
+        assert switched[f"{stage}_hess"] == exact[f"{stage}_hess"]
+        assert switched[f"{stage}_hess_gauss_newton"] == gauss_newton[f"{stage}_hess"]
+    assert "knot_hess_gauss_newton" not in exact

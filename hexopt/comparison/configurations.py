@@ -98,7 +98,10 @@ def all_configurations() -> dict[str, SolverConfiguration]:
     from hexopt.comparison.peers.solve import PEER_SOLVERS  # no Crocoddyl import
 
     found = [
-        _casadi("ipopt-amd", "IPOPT + MUMPS, AMD ordering (hexopt's default)"),
+        _casadi("ipopt-amd", "IPOPT + MUMPS, AMD ordering, Gauss-Newton then exact Hessian "
+                "(hexopt's default)"),
+        _casadi("ipopt-exact", "IPOPT + MUMPS (AMD), exact Hessian from the first iteration",
+                hessian="exact"),
         _casadi("ipopt-auto", "IPOPT + MUMPS, ordering chosen by MUMPS",
                 linear_solver_ordering="auto"),
         _casadi("ipopt-qamd", "IPOPT + MUMPS, QAMD ordering", linear_solver_ordering="qamd"),

@@ -141,7 +141,26 @@ class Assembly:
         )
         if k.knot_hess is None or k.interval_hess is None:
             return out
+        out["hess_lag"] = self.hessian_function(k.knot_hess, k.interval_hess)
+        return out
 
+    def gauss_newton_hessian_function(self) -> ca.Function | None:
+        """``hess_lag`` of the Gauss–Newton kernels kept beside the exact ones, if any."""
+        k = self.kernels
+        if k.knot_hess_gauss_newton is None or k.interval_hess_gauss_newton is None:
+            return None
+        return self.hessian_function(k.knot_hess_gauss_newton, k.interval_hess_gauss_newton)
+
+    def hessian_function(self, knot_hess: ca.Function, interval_hess: ca.Function) -> ca.Function:
+        """``hess_lag`` (upper triangle) from a knot and an interval Hessian kernel."""
+        k, n = self.kernels, self.n
+        nw = k.knot_eval.size1_in(0)
+        w = ca.MX.sym("x", nw * n)
+        p = ca.MX.sym("p", 0)
+        W = ca.reshape(w, nw, n)
+        P, PI = ca.DM(self.knot_params), ca.DM(self.interval_params)
+        W0, W1 = W[:, :-1], W[:, 1:]
+        kw, rw = self.knot_weight, self.rate_weight
         lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", len(self.index))
         n_k, n_i = k.knot_eval.size1_out(0), k.interval_eval.size1_out(0)
         n_all = n_k * n + n_i * (n - 1)
@@ -153,24 +172,23 @@ class Assembly:
         lam_kk = ca.reshape(lam_all[: n_k * n], n_k, n)
         lam_ii = ca.reshape(lam_all[n_k * n :], n_i, n - 1)
         t_k2, t_i2 = self.terrain_data(W, 2)
-        H_k = k.knot_hess.map(n)(W, P, t_k2, lam_f * kw, lam_kk)
-        H_i = k.interval_hess.map(n - 1)(W0, W1, PI, t_i2, lam_f * rw, lam_ii)
+        H_k = knot_hess.map(n)(W, P, t_k2, lam_f * kw, lam_kk)
+        H_i = interval_hess.map(n - 1)(W0, W1, PI, t_i2, lam_f * rw, lam_ii)
         # the kernels give upper triangles; an interval's block spans its two knots' variables,
         # so every kernel entry lands in the upper triangle, shared diagonal blocks summed
-        rows_k, cols_k = _block_triplets(k.knot_hess.sparsity_out(0), n, nw, nw)
-        rows_i, cols_i = _block_triplets(k.interval_hess.sparsity_out(0), n - 1, nw, nw)
+        rows_k, cols_k = _block_triplets(knot_hess.sparsity_out(0), n, nw, nw)
+        rows_i, cols_i = _block_triplets(interval_hess.sparsity_out(0), n - 1, nw, nw)
         sparsity, summing = _summed(
             np.concatenate([rows_k, rows_i]), np.concatenate([cols_k, cols_i]), (nw * n, nw * n)
         )
         hess = ca.MX(sparsity, ca.mtimes(summing, ca.vertcat(H_k.nz[:], H_i.nz[:])))
-        out["hess_lag"] = ca.Function(
+        return ca.Function(
             "nlp_hess_l",
             [w, p, lam_f, lam_g],
             [hess],
             ["x", "p", "lam_f", "lam_g"],
             ["triu_hess_gamma_x_x"],
         )
-        return out
 
     def _jacobian(self, J_k: Any, J_i: Any, nw: int) -> Any:
         """The constraint Jacobian (rows in ``g`` order) from the mapped kernels' Jacobians."""

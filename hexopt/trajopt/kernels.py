@@ -15,8 +15,9 @@ results over the knots (:mod:`hexopt.trajopt.derivatives`). How they are evaluat
 
 The second-derivative kernel depends on the ``hessian`` option: ``"exact"`` (Hessian of the
 Lagrangian), ``"gauss_newton"`` (``2 σ JᵣᵀJᵣ`` of the cost residuals: constraint curvature and
-the residuals' own curvature dropped) or ``"limited_memory"`` (none: the solver's quasi-Newton
-approximation).
+the residuals' own curvature dropped), ``"gauss_newton_then_exact"`` (both kernels: the
+solver's first iterations take the Gauss–Newton one, see :mod:`hexopt.trajopt.hessian_switch`)
+or ``"limited_memory"`` (none: the solver's quasi-Newton approximation).
 """
 
 from __future__ import annotations
@@ -49,6 +50,8 @@ class StageKernels:
             ∂rows/∂(w0, w1))``.
         knot_hess: ``(w, p, t, σ, λ) -> triu ∇²L``; interval_hess: the same over ``(w0, w1)``;
             ``None`` for a limited-memory Hessian.
+        knot_hess_gauss_newton, interval_hess_gauss_newton: The Gauss–Newton kernels beside the
+            exact ones (``hessian = "gauss_newton_then_exact"``), else ``None``.
         knot_points, interval_points: Where the terrain data is needed (``None``: terrain
             inline).
         ground_per_point: Terrain data values per contact point (0: terrain inline).
@@ -64,6 +67,8 @@ class StageKernels:
     interval_grad: ca.Function
     interval_jac: ca.Function
     interval_hess: ca.Function | None
+    knot_hess_gauss_newton: ca.Function | None
+    interval_hess_gauss_newton: ca.Function | None
     knot_points: ca.Function | None
     interval_points: ca.Function | None
     ground_per_point: int
@@ -110,7 +115,9 @@ def symbolic_kernels(
     rows_i, rate, residual_i = interval(w0, w1, pi, ti)
     w01 = ca.vertcat(w0, w1)
     k_in, i_in = [w, p, t], [w0, w1, pi, ti]
-    hessian = options.hessian
+    hessian = "exact" if options.hessian == "gauss_newton_then_exact" else options.hessian
+    switched = options.hessian == "gauss_newton_then_exact"
+    mode = "gauss_newton"
     return StageKernels(
         knot_eval=ca.Function("hexopt_knot_eval", k_in, [rows, costs]),
         knot_grad=ca.Function("hexopt_knot_grad", k_in, [cost, ca.gradient(cost, w)]),
@@ -126,6 +133,16 @@ def symbolic_kernels(
         else _hessian(
             f"hexopt_interval_hess_{hessian}", rows_i, rate, residual_i, w01, i_in, hessian
         ),
+        knot_hess_gauss_newton=_hessian(
+            f"hexopt_knot_hess_{mode}", rows, cost, residuals, w, k_in, mode
+        )
+        if switched
+        else None,
+        interval_hess_gauss_newton=_hessian(
+            f"hexopt_interval_hess_{mode}", rows_i, rate, residual_i, w01, i_in, mode
+        )
+        if switched
+        else None,
         knot_points=None if inline else formulation.knot_points_function(twin),
         interval_points=None if inline else formulation.interval_points_function(twin),
         ground_per_point=ground.per_point,
@@ -134,7 +151,8 @@ def symbolic_kernels(
 
 KERNEL_FIELDS = (
     "knot_eval", "knot_grad", "knot_jac", "knot_hess", "interval_eval", "interval_grad",
-    "interval_jac", "interval_hess", "knot_points", "interval_points",
+    "interval_jac", "interval_hess", "knot_hess_gauss_newton", "interval_hess_gauss_newton",
+    "knot_points", "interval_points",
 )  # fmt: skip
 #: The kernels the structured derivatives call (the ``*_eval`` ones serve the SX graph only).
 COMPILED_FIELDS = tuple(name for name in KERNEL_FIELDS if not name.endswith("_eval"))

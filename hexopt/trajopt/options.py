@@ -20,7 +20,7 @@ DYNAMICS = ("full",)
 FRICTION_MODELS = ("pyramid", "cone")
 LINEAR_SOLVERS = ("mumps",)
 KERNELS = ("compiled", "sx")
-HESSIANS = ("exact", "gauss_newton", "limited_memory")
+HESSIANS = ("gauss_newton_then_exact", "exact", "gauss_newton", "limited_memory")
 #: MUMPS fill-reducing orderings by name (IPOPT's ``mumps_pivot_order``); ``auto`` lets MUMPS pick.
 MUMPS_ORDERINGS = {"amd": 0, "amf": 2, "scotch": 3, "pord": 4, "metis": 5, "qamd": 6, "auto": 7}
 
@@ -165,9 +165,19 @@ class TrajoptOptions:
             terrain passed as data; needs gcc) or ``"sx"`` (CasADi's SX virtual machine, the
             terrain inline: the path before compiled kernels). See
             :mod:`hexopt.trajopt.kernels`.
-        hessian: Second derivatives given to IPOPT: ``"exact"`` (Hessian of the Lagrangian),
-            ``"gauss_newton"`` (``2 JᵀJ`` of the cost residuals; constraint curvature dropped) or
-            ``"limited_memory"`` (IPOPT's L-BFGS approximation).
+        hessian: Second derivatives given to IPOPT: ``"gauss_newton_then_exact"`` (default:
+            the Gauss–Newton Hessian for the first ``gauss_newton_iterations`` iterations, then
+            the exact one; :mod:`hexopt.trajopt.hessian_switch`), ``"exact"`` (Hessian of the
+            Lagrangian throughout), ``"gauss_newton"`` (``2 JᵀJ`` of the cost residuals;
+            constraint curvature dropped) or ``"limited_memory"`` (IPOPT's L-BFGS
+            approximation). Back-ends that differentiate the NLP graph themselves (fatrop,
+            sqpmethod) take their own exact Hessian whatever this says.
+        gauss_newton_iterations: Iterations (Hessian evaluations) that take the Gauss–Newton
+            Hessian under ``"gauss_newton_then_exact"``, >= 1.
+        gauss_newton_violation: Under ``"gauss_newton_then_exact"``: if a row still violates
+            its bounds by more than this (in the row's units: m, rad, m·g, ...) after the
+            Gauss–Newton iterations, the solve starts again from the guess with the exact
+            Hessian throughout, > 0.
         variable_scaling: Let the solver work on the variables divided by their typical sizes
             ``variable_scales`` (back-ends that declare it: IPOPT). An exact change of
             variables that takes IPOPT far fewer iterations (:mod:`hexopt.trajopt.scaling`).
@@ -214,7 +224,9 @@ class TrajoptOptions:
     expand: bool = True
     structured_derivatives: bool = True
     kernels: str = "compiled"
-    hessian: str = "exact"
+    hessian: str = "gauss_newton_then_exact"
+    gauss_newton_iterations: int = 10
+    gauss_newton_violation: float = 0.05
     variable_scaling: bool = True
     variable_scales: VariableScales = field(default_factory=VariableScales)
     window_phases: int = 0
@@ -236,6 +248,8 @@ class TrajoptOptions:
         _at_least("swing_samples", self.swing_samples, 0)
         _at_least("dynamics_samples", self.dynamics_samples, 0)
         _at_least("max_iter", self.max_iter, 1)
+        _at_least("gauss_newton_iterations", self.gauss_newton_iterations, 1)
+        _positive("gauss_newton_violation", self.gauss_newton_violation)
         _at_least("print_level", self.print_level, 0)
         _at_least("linear_solver_threads", self.linear_solver_threads, 0)
         _at_least("window_phases", self.window_phases, 0)
@@ -367,6 +381,8 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "structured_derivatives": (bool,),
     "kernels": (str,),
     "hessian": (str,),
+    "gauss_newton_iterations": (int,),
+    "gauss_newton_violation": (int, float),
     "variable_scaling": (bool,),
     "variable_scales": (VariableScales,),
     "window_phases": (int,),

@@ -117,9 +117,12 @@ def make_solver(
     settings: dict[str, Any] = {"expand": expands_graph(nlp, options), "print_time": False}
     settings |= backend.settings(nlp, options)
     callback = None
-    if backend.capabilities_for(options).iteration_callback:
+    capabilities = backend.capabilities_for(options)
+    if capabilities.iteration_callback:
         # also without on_iteration: the callback is how Ctrl-C stops a solve
-        callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration or _no_progress)
+        switch = nlp.hessian_switch if capabilities.custom_derivatives else None
+        stop = None if switch is None else switch.stop_after_iteration
+        callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration or _no_progress, stop)
         settings |= {"iteration_callback": callback}
     start = time.perf_counter()
     try:
@@ -132,6 +135,9 @@ def make_solver(
             hint=f"use another solver (available: {', '.join(available_solvers())})",
         ) from error
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
+    setattr(solver, "hexopt_hessian_switch", nlp.hessian_switch)  # nor to this one
+    if nlp.hessian_switch is not None:
+        nlp.hessian_switch.solver_stats = solver.stats  # IPOPT's inf_pr, read at the switch
     setattr(solver, "hexopt_name", backend.display_name(options))
     setattr(solver, "hexopt_scale", scale)  # the solver's variables are w / scale
     return solver, time.perf_counter() - start
@@ -178,6 +184,11 @@ def run_solver(
 
     """
     set_solver_blas_threads(options.linear_solver_threads)
+    # the switch serves back-ends given hexopt's Hessian (IPOPT); others differentiate the graph
+    custom = backend_for(options).capabilities_for(options).custom_derivatives
+    switch = nlp.hessian_switch if custom else None
+    if switch is not None:
+        switch.reset()  # the first iterations of every solve are Gauss–Newton ones
     scale = getattr(solver, "hexopt_scale", None)
     s = np.ones(nlp.w0.size) if scale is None else scale
     args = {"x0": nlp.w0 / s, "lbx": nlp.lbw / s, "ubx": nlp.ubw / s, "lbg": nlp.lbg,
@@ -187,8 +198,15 @@ def run_solver(
     stoppable = backend.capabilities_for(options).iteration_callback
     solve = _solve_here if stoppable or not _can_fork() else _solve_in_child
     start, cpu_start = time.perf_counter(), _cpu_time()
+    restarted_after = 0
     with deferred_interrupt():
         x, objective, stats, status_error = solve(solver, args)
+        if switch is not None and switch.restart_requested and not interrupt_requested():
+            # the Gauss–Newton iterations left the rows far from feasible: start again from
+            # the guess with the exact Hessian throughout (hexopt.trajopt.hessian_switch)
+            restarted_after = int(stats.get("iter_count", 0))
+            switch.reset(exact_only=True)
+            x, objective, stats, status_error = solve(solver, args)
     elapsed, cpu = time.perf_counter() - start, _cpu_time() - cpu_start
     w = np.full(nlp.w0.shape, np.nan) if x is None else x * s
     status = status_error or str(stats.get("return_status", "unknown"))
@@ -196,6 +214,12 @@ def run_solver(
     if status.lstrip("-").isdigit():  # fatrop reports a bare return code
         status = f"{'Success' if success else 'Failure'} (return code {status})"
     iterations = int(stats.get("iter_count", -1))
+    if switch is not None:
+        stats = dict(stats) | {
+            "gauss_newton_violation_at_switch": switch.violation_at_switch,
+            "gauss_newton_restarted_after": restarted_after,
+        }
+        iterations += restarted_after
     return SolverOutput(backend.display_name(options), status, success, iterations, w,
                         objective, setup_time, elapsed, _plain(stats), cpu)  # fmt: skip
 

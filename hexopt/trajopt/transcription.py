@@ -29,6 +29,7 @@ from hexopt.trajopt.derivatives import Assembly
 from hexopt.trajopt.formulation import ProblemData, Row, WalkingFormulation
 from hexopt.trajopt.formulation.swing import clearance_terrain
 from hexopt.trajopt.guess import InitialGuess
+from hexopt.trajopt.hessian_switch import SwitchedHessian, switched_hessian_function
 from hexopt.trajopt.kernels import compile_kernels, symbolic_kernels
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
@@ -59,6 +60,9 @@ class WalkingNLP:
         compile_times: Compiler wall time per kernel built for this NLP [s].
         path_rows: Number of path (non-gap) rows of each knot, for fatrop's stage structure.
         nv: Tangent-space dimension (the state of a knot is ``[δ, v]``, ``2 nv``).
+        hessian_switch: With ``hessian = "gauss_newton_then_exact"``, the callback behind
+            ``hess_lag`` (:mod:`hexopt.trajopt.hessian_switch`; held here because CasADi keeps
+            no reference to it); else None.
 
     """
 
@@ -78,6 +82,7 @@ class WalkingNLP:
     compile_times: dict[str, float] = field(default_factory=dict)
     path_rows: tuple[int, ...] = ()
     nv: int = 0
+    hessian_switch: SwitchedHessian | None = None
 
     @property
     def equality(self) -> list[bool]:
@@ -160,12 +165,21 @@ def build_nlp(
     reference = assembly(symbolic)
     g, objective, cost_vector = reference.values(W)
     lbw, ubw, w0, var_rows = formulation.variables(data)
-    derivatives, compile_times = None, {}
+    derivatives, compile_times, switch = None, {}, None
     if options.structured_derivatives:
         compiled = options.kernels == "compiled"
         fast = assembly(compile_kernels(symbolic) if compiled else symbolic)
         derivatives = fast.derivative_functions()
         compile_times = fast.kernels.compile_times
+        gauss_newton = fast.gauss_newton_hessian_function()
+        if gauss_newton is not None:
+            switch = SwitchedHessian(
+                gauss_newton,
+                derivatives["hess_lag"],
+                options.gauss_newton_iterations,
+                options.gauss_newton_violation,
+            )
+            derivatives["hess_lag"] = switched_hessian_function(switch)
     outputs = _outputs_function(robot, twin, w, W, guess, data.weight, cost_vector, formulation)
     return WalkingNLP(
         nlp={"x": w, "f": objective, "g": g},
@@ -184,6 +198,7 @@ def build_nlp(
         compile_times=compile_times,
         path_rows=tuple(stage_rows),
         nv=nv,
+        hessian_switch=switch,
     )
 
 

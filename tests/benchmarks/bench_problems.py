@@ -84,6 +84,8 @@ def _solve(name: str, changes: dict[str, Any]) -> dict[str, Any]:
         ),
         "setup_s": round(setup, 2),
         "objective": out.objective,
+        "gauss_newton_violation_at_switch": out.stats.get("gauss_newton_violation_at_switch"),
+        "gauss_newton_restarted_after": out.stats.get("gauss_newton_restarted_after"),
         "knots": len(prepared.nlp.path_rows),
     }
 

@@ -36,7 +36,10 @@ DEFAULT_LEVERS = (
     "sx:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
     "compiled:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
     "compiled:exact:dynamics_samples=0,"
-    "compiled:exact,compiled:exact:dynamics_samples=2,compiled:gauss_newton,"
+    "compiled:exact,"
+    "compiled:gauss_newton_then_exact,"
+    "compiled:gauss_newton_then_exact:dynamics_samples=2,"
+    "compiled:gauss_newton,"
     "compiled:limited_memory"
 )
 #: Quoted from issue #13 (measured by another engineer on this machine kind; not run here).
@@ -152,6 +155,8 @@ def _one_solve(name: str, lever: str, plan: Any, terrain: Any, robot: Any, args:
         "solver_s": out.solve_time - fn_wall,
         "solver_cpu_s": cpu - fn_cpu,
         "objective": out.objective,
+        "gauss_newton_violation_at_switch": out.stats.get("gauss_newton_violation_at_switch"),
+        "gauss_newton_restarted_after": out.stats.get("gauss_newton_restarted_after"),
         "peak_rss_mb": _peak_rss_mb(),
         "n_variables": int(prepared.nlp.w0.size),
         "n_constraints": int(prepared.nlp.lbg.size),
@@ -210,16 +215,18 @@ def _ratios(levers: list[dict]) -> list[dict]:
 
 
 def _print_table(levers: list[dict], ratios: list[dict], knots: int) -> None:
-    print(f"{'lever':32s} {'iter':>5s} {'setup s':>7s} {'solve s':>8s} {'cpu s':>7s} "
-          f"{'fn cpu':>7s} {'solver cpu':>10s} {'cpu ratio':>9s} ok", file=sys.stderr)  # fmt: skip
+    print(f"{'lever':50s} {'iter':>5s} {'setup s':>7s} {'solve s':>8s} {'cpu s':>7s} "
+          f"{'fn cpu':>7s} {'solver cpu':>10s} {'wall ratio':>10s} {'cpu ratio':>9s} ok",
+          file=sys.stderr)  # fmt: skip
     for lever, ratio in zip(levers, ratios, strict=True):
         if "solve_s_median" not in lever:
-            print(f"{lever['lever']:32s} no result: {lever['runs'][0]}", file=sys.stderr)
+            print(f"{lever['lever']:50s} no result: {lever['runs'][0]}", file=sys.stderr)
             continue
-        print(f"{lever['lever']:32s} {lever['iterations_median']:5.0f} "
+        print(f"{lever['lever']:50s} {lever['iterations_median']:5.0f} "
               f"{lever['setup_s_median']:7.2f} {lever['solve_s_median']:8.2f} "
               f"{lever['solve_cpu_s_median']:7.2f} "
               f"{lever['function_cpu_s_median']:7.2f} {lever['solver_cpu_s_median']:10.2f} "
+              f"{ratio.get('solve_s', float('nan')):10.3f} "
               f"{ratio.get('solve_cpu_s', float('nan')):9.3f} "
               f"{lever['all_converged_and_verified']}", file=sys.stderr)  # fmt: skip
     peer = PEER_REFERENCE["8_steps"]
