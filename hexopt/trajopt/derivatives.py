@@ -109,14 +109,18 @@ class Assembly:
         cost_vector = ca.vertcat(ca.sum2(C_k) * self.knot_weight, ca.sum2(C_i) * self.rate_weight)
         return g, ca.sum1(cost_vector), cost_vector
 
+    def _symbols(self) -> tuple[int, Any, Any, Any, ca.DM, ca.DM]:
+        """``(nw, w, p, W, P, PI)``: the variables (flat, then ``[nw, N]``) and parameters."""
+        nw = self.kernels.knot_eval.size1_in(0)
+        w = ca.MX.sym("x", nw * self.n)
+        W = ca.reshape(w, nw, self.n)
+        P, PI = ca.DM(self.knot_params), ca.DM(self.interval_params)
+        return nw, w, ca.MX.sym("p", 0), W, P, PI
+
     def derivative_functions(self) -> dict[str, ca.Function]:
         """``grad_f``, ``jac_g`` and (unless limited-memory) ``hess_lag`` for nlpsol."""
         k, n = self.kernels, self.n
-        nw = k.knot_eval.size1_in(0)
-        w = ca.MX.sym("x", nw * n)
-        p = ca.MX.sym("p", 0)
-        W = ca.reshape(w, nw, n)
-        P, PI = ca.DM(self.knot_params), ca.DM(self.interval_params)
+        nw, w, p, W, P, PI = self._symbols()
         W0, W1 = W[:, :-1], W[:, 1:]
         kw, rw = self.knot_weight, self.rate_weight
 
@@ -154,11 +158,7 @@ class Assembly:
     def hessian_function(self, knot_hess: ca.Function, interval_hess: ca.Function) -> ca.Function:
         """``hess_lag`` (upper triangle) from a knot and an interval Hessian kernel."""
         k, n = self.kernels, self.n
-        nw = k.knot_eval.size1_in(0)
-        w = ca.MX.sym("x", nw * n)
-        p = ca.MX.sym("p", 0)
-        W = ca.reshape(w, nw, n)
-        P, PI = ca.DM(self.knot_params), ca.DM(self.interval_params)
+        nw, w, p, W, P, PI = self._symbols()
         W0, W1 = W[:, :-1], W[:, 1:]
         kw, rw = self.knot_weight, self.rate_weight
         lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", len(self.index))
