@@ -69,18 +69,29 @@ def test_float32_map_is_accurate_and_shift_invariant():
     assert 0.0 <= F32[mask].min() and F32[mask].max() <= 1.0
 
 
+def _same_features(a: np.ndarray, b: np.ndarray) -> bool:
+    """Same NaN cells and values within a few float32 ulps of the [0, 1] features.
+
+    Not bit for bit: the BLAS picks its kernels by matrix shape and thread, so the summation
+    order, and the last bits, can depend on the tile size and the workers (seen on an AMD EPYC:
+    5.4e-7; none on a Xeon).
+    """
+    same_nan = np.array_equal(np.isnan(a), np.isnan(b))
+    return same_nan and np.allclose(a, b, rtol=0.0, atol=2e-6, equal_nan=True)
+
+
 def test_tiles_bands_and_out_agree(tmp_path):
     """Tile size and thread count do not change the result; nor do feature_bands and out=."""
     hm = make_terrain("fractal", length=0.6, width=0.4, seed=2)
     ref = feature_map(hm, BANK, 50.0, tile=8, workers=1)
-    assert np.array_equal(feature_map(hm, BANK, 50.0, tile=300), ref, equal_nan=True)
-    assert np.array_equal(feature_map(hm, BANK, 50.0, tile=8, workers=3), ref, equal_nan=True)
+    assert _same_features(feature_map(hm, BANK, 50.0, tile=300), ref)
+    assert _same_features(feature_map(hm, BANK, 50.0, tile=8, workers=3), ref)
     mm = np.lib.format.open_memmap(tmp_path / "f.npy", "w+", np.float32, ref.shape)
     feature_map(hm, BANK, 50.0, tile=16, out=mm)
-    assert np.array_equal(mm, ref, equal_nan=True)
+    assert _same_features(mm, ref)
     rows_seen = []
     for rows, block in feature_bands(hm, BANK, 50.0, tile=16, workers=2):
-        assert np.array_equal(block, ref[rows], equal_nan=True)
+        assert _same_features(block, ref[rows])
         rows_seen.extend(range(rows.start, rows.stop))
     assert rows_seen == list(range(5, hm.ny - 5))
 
