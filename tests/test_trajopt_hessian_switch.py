@@ -42,7 +42,10 @@ def test_restart_rule_reads_the_primal_infeasibility_at_the_switch():
     assert not switch.stop_after_iteration(2)  # not the switch's iteration
     assert switch.stop_after_iteration(3) and switch.restart_requested
     assert switch.violation_at_switch == 0.3
+    switch.reset(exact_only=True)
+    assert switch.violation_at_switch == 0.3  # the restart reports the switch it replaced
     switch.reset()
+    assert switch.violation_at_switch is None  # a new solve does not inherit it
     history["iterations"]["inf_pr"][-1] = 0.01
     assert not switch.stop_after_iteration(3) and not switch.restart_requested
     switch.reset(exact_only=True)

@@ -79,10 +79,16 @@ class SwitchedHessian(ca.Callback):
         self.construct("hexopt_switched_hess_l", {})
 
     def reset(self, *, exact_only: bool = False) -> None:
-        """Start a solve: Gauss–Newton first, or (``exact_only``, the restart) exact throughout."""
+        """Start a solve: Gauss–Newton first, or (``exact_only``, the restart) exact throughout.
+
+        A restart keeps :attr:`violation_at_switch` of the solve it replaces; a new solve clears
+        it (a solve that converges before the switch has none).
+        """
         self.calls = 0
         self.exact_only = exact_only
         self.restart_requested = False
+        if not exact_only:
+            self.violation_at_switch = None
 
     @property
     def exact_now(self) -> bool:

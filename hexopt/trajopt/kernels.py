@@ -115,9 +115,17 @@ def symbolic_kernels(
     rows_i, rate, residual_i = interval(w0, w1, pi, ti)
     w01 = ca.vertcat(w0, w1)
     k_in, i_in = [w, p, t], [w0, w1, pi, ti]
-    hessian = "exact" if options.hessian == "gauss_newton_then_exact" else options.hessian
     switched = options.hessian == "gauss_newton_then_exact"
-    mode = "gauss_newton"
+    hessian = "exact" if switched else options.hessian
+    gn = "gauss_newton"
+    knot_gn, interval_gn = (
+        (
+            _hessian(f"hexopt_knot_hess_{gn}", rows, cost, residuals, w, k_in, gn),
+            _hessian(f"hexopt_interval_hess_{gn}", rows_i, rate, residual_i, w01, i_in, gn),
+        )
+        if switched
+        else (None, None)
+    )
     return StageKernels(
         knot_eval=ca.Function("hexopt_knot_eval", k_in, [rows, costs]),
         knot_grad=ca.Function("hexopt_knot_grad", k_in, [cost, ca.gradient(cost, w)]),
@@ -133,16 +141,8 @@ def symbolic_kernels(
         else _hessian(
             f"hexopt_interval_hess_{hessian}", rows_i, rate, residual_i, w01, i_in, hessian
         ),
-        knot_hess_gauss_newton=_hessian(
-            f"hexopt_knot_hess_{mode}", rows, cost, residuals, w, k_in, mode
-        )
-        if switched
-        else None,
-        interval_hess_gauss_newton=_hessian(
-            f"hexopt_interval_hess_{mode}", rows_i, rate, residual_i, w01, i_in, mode
-        )
-        if switched
-        else None,
+        knot_hess_gauss_newton=knot_gn,
+        interval_hess_gauss_newton=interval_gn,
         knot_points=None if inline else formulation.knot_points_function(twin),
         interval_points=None if inline else formulation.interval_points_function(twin),
         ground_per_point=ground.per_point,

@@ -174,10 +174,10 @@ class TrajoptOptions:
             sqpmethod) take their own exact Hessian whatever this says.
         gauss_newton_iterations: Iterations (Hessian evaluations) that take the Gauss–Newton
             Hessian under ``"gauss_newton_then_exact"``, >= 1.
-        gauss_newton_violation: Under ``"gauss_newton_then_exact"``: if a row still violates
-            its bounds by more than this (in the row's units: m, rad, m·g, ...) after the
-            Gauss–Newton iterations, the solve starts again from the guess with the exact
-            Hessian throughout, > 0.
+        gauss_newton_violation: Under ``"gauss_newton_then_exact"``: if IPOPT's primal
+            infeasibility ``inf_pr`` (the rows' violation, its slacks of the inequality rows
+            included, in the rows' units) is above this after the Gauss–Newton iterations, the
+            solve starts again from the guess with the exact Hessian throughout, > 0.
         variable_scaling: Let the solver work on the variables divided by their typical sizes
             ``variable_scales`` (back-ends that declare it: IPOPT). An exact change of
             variables that takes IPOPT far fewer iterations (:mod:`hexopt.trajopt.scaling`).

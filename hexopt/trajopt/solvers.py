@@ -111,16 +111,17 @@ def make_solver(
     backend = backend_for(options)
     if not backend.available(options):
         raise SolverNotFoundError(backend.display_name(options), available_solvers())
-    scale = _variable_scale(nlp, options, backend.capabilities_for(options).variable_scaling)
+    capabilities = backend.capabilities_for(options)
+    scale = _variable_scale(nlp, options, capabilities.variable_scaling)
     if scale is not None:
         nlp = scaled_nlp(nlp, scale)
     settings: dict[str, Any] = {"expand": expands_graph(nlp, options), "print_time": False}
     settings |= backend.settings(nlp, options)
     callback = None
-    capabilities = backend.capabilities_for(options)
+    # the Hessian switch serves back-ends given hexopt's Hessian (IPOPT)
+    switch = nlp.hessian_switch if capabilities.custom_derivatives else None
     if capabilities.iteration_callback:
         # also without on_iteration: the callback is how Ctrl-C stops a solve
-        switch = nlp.hessian_switch if capabilities.custom_derivatives else None
         stop = None if switch is None else switch.stop_after_iteration
         callback = iteration_callback(nlp.w0.size, nlp.lbg.size, on_iteration or _no_progress, stop)
         settings |= {"iteration_callback": callback}
@@ -135,9 +136,9 @@ def make_solver(
             hint=f"use another solver (available: {', '.join(available_solvers())})",
         ) from error
     setattr(solver, "hexopt_iteration_callback", callback)  # CasADi keeps no Python reference
-    setattr(solver, "hexopt_hessian_switch", nlp.hessian_switch)  # nor to this one
-    if nlp.hessian_switch is not None:
-        nlp.hessian_switch.solver_stats = solver.stats  # IPOPT's inf_pr, read at the switch
+    setattr(solver, "hexopt_hessian_switch", switch)  # nor to this one
+    if switch is not None:
+        switch.solver_stats = solver.stats  # IPOPT's inf_pr, read at the switch
     setattr(solver, "hexopt_name", backend.display_name(options))
     setattr(solver, "hexopt_scale", scale)  # the solver's variables are w / scale
     return solver, time.perf_counter() - start
@@ -184,9 +185,7 @@ def run_solver(
 
     """
     set_solver_blas_threads(options.linear_solver_threads)
-    # the switch serves back-ends given hexopt's Hessian (IPOPT); others differentiate the graph
-    custom = backend_for(options).capabilities_for(options).custom_derivatives
-    switch = nlp.hessian_switch if custom else None
+    switch = getattr(solver, "hexopt_hessian_switch", None)  # set by make_solver (IPOPT only)
     if switch is not None:
         switch.reset()  # the first iterations of every solve are Gauss–Newton ones
     scale = getattr(solver, "hexopt_scale", None)
