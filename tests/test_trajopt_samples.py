@@ -9,7 +9,7 @@ import pytest
 from hexopt.robot import SymbolicTwin, load_robot
 from hexopt.terrain.registry import make_terrain
 from hexopt.trajopt.chart import chart_functions
-from hexopt.trajopt.dense_forces import distribute_forces
+from hexopt.trajopt.dense_forces import ForceDistributor, distribute_forces
 from hexopt.trajopt.formulation import ProblemData, WalkingFormulation
 from hexopt.trajopt.ground import InterpolantGround
 from hexopt.trajopt.guess import initial_guess
@@ -149,3 +149,40 @@ def test_torque_aware_dense_forces_keep_torques_inside_the_limits():
     assert ratio(aware) <= 1.0 + 1e-6
     base = sum(js[i][:, :6].T @ aware[i] for i in range(3))
     np.testing.assert_allclose(base, tau0[:6], atol=1e-6 * weight)
+
+
+def test_a_distributor_keeps_its_qps_and_finds_what_fresh_qps_find():
+    """One distributor over a walk-like sequence of samples (stance sets, torque rows on and
+    off, a sample whose torque rows cannot hold) gives the forces a fresh QP gives each sample:
+    its solvers take each sample's matrices, not only the first one's."""
+    robot = load_robot("daisy_like")
+    rng = np.random.default_rng(3)
+    weight = robot.mass * 9.81
+    tripods = ([0, 3, 4], [1, 2, 5], list(range(6)))
+    distributor = ForceDistributor(0.8, 1.0)
+    shapes = set()
+    for k in range(24):
+        q = robot.standing_configuration()
+        q[7:] += rng.normal(0.0, 0.05, q.size - 7)
+        nv = robot.nv
+        tau0, jac = _joint_torques(robot, q, np.zeros(nv), rng.normal(0.0, 0.3, nv),
+                                   np.zeros((6, 3)))  # fmt: skip
+        stance = tripods[k % 3]
+        js = jac[stance]
+        normals = rng.normal([0.0, 0.0, 1.0], 0.15, (len(stance), 3))
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        target = np.tile([0.0, 0.0, weight / len(stance)], (len(stance), 1))
+        target += rng.normal(0.0, 2.0, target.shape)
+        scale = (0.01, 0.9, 5.0)[k % 3]  # 1 % of the limits: no forces keep the torques inside
+        limits = np.asarray(robot.tau_max) * scale
+        torques = None if k % 4 == 0 else (js[:, :, 6:], tau0[6:], limits)
+        args = (js[:, :, :6], tau0[:6], normals, target)
+        kept = distributor.distribute(*args, torques=torques)
+        fresh = distribute_forces(*args, 0.8, 1.0, torques=torques)
+        assert (kept is None) == (fresh is None), k
+        if fresh is not None:
+            np.testing.assert_allclose(kept, fresh, atol=1e-6, err_msg=f"sample {k}")
+            base = sum(js[i][:, :6].T @ kept[i] for i in range(len(stance)))
+            np.testing.assert_allclose(base, tau0[:6], atol=1e-6 * weight)
+        shapes.add((len(stance), torques is None))
+    assert len(shapes) == 4  # 3 or 6 feet, with or without torque rows

@@ -97,3 +97,34 @@ def test_support_polygon_margin_is_checked(standing):
     report = verify_trajectory(far)
     assert not report["support_polygon"].passed
     assert 0.01 < report["support_polygon"].value < 1.0
+
+
+@pytest.mark.parametrize("vertical_share", [1.0, -0.2], ids=["realisable", "pulling"])
+def test_force_qp_at_its_tolerance_finds_what_the_tight_tolerance_finds(
+    robot, monkeypatch, vertical_share
+):
+    """The verifier's QP runs at OSQP tolerance 1e-8 and relies on polishing for an exact
+    answer; forced onto its unpolished fallback (tolerance 1e-10) it finds the same residual,
+    for a realisable wrench (≈ 0) and for one only pulling feet could make (the distance)."""
+    import pinocchio as pin
+
+    import hexopt.verify.force_qp as force_qp
+
+    model, data = robot.model, robot.model.createData()
+    q = robot.standing_configuration()
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    jac = np.array([pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3, :6]
+                    for f in robot.foot_frame_ids])  # fmt: skip
+    weight = robot.mass * 9.81
+    wrench = np.array([0.3, -0.2, vertical_share * weight, 0.1, -0.4, 0.05])
+    normals = np.tile([0.0, 0.0, 1.0], (6, 1))
+    polished = force_qp.solve_force_qp(jac, wrench, normals, 0.7)
+    monkeypatch.setattr(force_qp, "POLISHED", 99)  # no polish counts as successful
+    tight = force_qp.solve_force_qp(jac, wrench, normals, 0.7)
+    assert polished.residual == pytest.approx(tight.residual, abs=1e-6 * weight)
+    if vertical_share > 0:
+        assert polished.residual < 1e-6 * weight
+        np.testing.assert_allclose(polished.forces, tight.forces, atol=1e-5 * weight)
+    else:
+        assert polished.residual > 0.1 * weight

@@ -51,7 +51,22 @@ def _summed(
         shape[0], shape[1], (unique % shape[0]).tolist(), (unique // shape[0]).tolist()
     )
     summing = sps.csc_matrix((np.ones(kept.size), (where, kept)), shape=(unique.size, rows.size))
-    return sparsity, ca.DM(summing)
+    return sparsity, _casadi_matrix(summing)
+
+
+def _casadi_matrix(matrix: sps.csc_matrix) -> ca.DM:
+    """``matrix`` as a sparse ``ca.DM``, built from its CCS arrays.
+
+    ``ca.DM(scipy_matrix)`` and ``ca.DM(sparsity, ndarray)`` convert entry by entry (about a
+    second for the Hessian's summing matrix of the default problem); Python lists take 1/15 of
+    that.
+    """
+    matrix = sps.csc_matrix(matrix)
+    matrix.sort_indices()
+    sparsity = ca.Sparsity(
+        matrix.shape[0], matrix.shape[1], matrix.indptr.tolist(), matrix.indices.tolist()
+    )
+    return ca.DM(sparsity, matrix.data.tolist())
 
 
 @dataclass(frozen=True)
@@ -168,7 +183,7 @@ class Assembly:
             (np.ones(len(self.index)), (np.asarray(self.index), np.arange(len(self.index)))),
             shape=(n_all, len(self.index)),
         )
-        lam_all = ca.mtimes(ca.DM(scatter), lam_g)
+        lam_all = ca.mtimes(_casadi_matrix(scatter), lam_g)
         lam_kk = ca.reshape(lam_all[: n_k * n], n_k, n)
         lam_ii = ca.reshape(lam_all[n_k * n :], n_i, n - 1)
         t_k2, t_i2 = self.terrain_data(W, 2)

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 from hexopt.io.trajectory_file import INTEGRATION_RULE, Trajectory, TrajectoryGrid
 from hexopt.paths import relative_to_repo
 from hexopt.terrain.heightmap import HeightMap
-from hexopt.trajopt.dense_forces import distribute_forces
+from hexopt.trajopt.dense_forces import ForceDistributor
 from hexopt.trajopt.options import TrajoptOptions
 from hexopt.trajopt.schedule import KnotSchedule
 from hexopt.trajopt.transcription import WalkingNLP
@@ -70,6 +70,7 @@ def _frame_quantities(
     com = np.zeros((len(q), 3))
     out_forces = forces.copy()
     failed = 0
+    distributor = ForceDistributor(mu, min_normal)
     for k in range(len(q)):
         gen = pin.rnea(model, data, q[k], v[k], a[k]).copy()
         pin.computeJointJacobians(model, data, q[k])
@@ -79,10 +80,9 @@ def _frame_quantities(
         )
         down = np.flatnonzero(stance[k])
         torques = None if tau_limits is None else (jac[down][:, :, 6:], gen[6:], tau_limits)
-        found = distribute_forces(
-            jac[down][:, :, :6], gen[:6], normals[k, down], forces[k, down], mu, min_normal,
-            torques=torques,
-        )  # fmt: skip
+        found = distributor.distribute(
+            jac[down][:, :, :6], gen[:6], normals[k, down], forces[k, down], torques=torques
+        )
         if found is None:
             failed += 1
         else:

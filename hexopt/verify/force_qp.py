@@ -16,6 +16,7 @@ A residual ``‖r‖`` near zero proves the motion is realisable by friction-con
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import osqp
@@ -43,6 +44,15 @@ class ForceQPResult:
 
 #: Inputs at or beyond this magnitude are refused (OSQP treats 1e30 as infinity).
 QP_INPUT_LIMIT = 1e20
+#: OSQP's tolerances before polishing. Polishing solves the KKT system of the active set ADMM
+#: found, so a polished solution is exact whatever the tolerance: on the default problem's 127
+#: knots 1e-8 gives the same forces bit for bit as 1e-10, in a hundred iterations instead of
+#: some 34 000 (ε = 1e-9 makes the QP ill-conditioned for ADMM).
+ACCURACY = 1e-8
+#: The tolerances when polishing fails: then ADMM's own iterate is the answer.
+ACCURACY_UNPOLISHED = 1e-10
+#: OSQP's ``status_polish`` of a successful polish.
+POLISHED = 1
 
 
 def solve_force_qp(
@@ -80,21 +90,10 @@ def solve_force_qp(
     a_all = sp.vstack([eq, cone]).tocsc()
     lower = np.r_[base_rnea, np.zeros(cone.shape[0])]
     upper = np.r_[base_rnea, np.full(cone.shape[0], np.inf)]
-    solver = osqp.OSQP()
     try:
-        solver.setup(
-            p,
-            np.zeros(nf + 6),
-            a_all,
-            lower,
-            upper,
-            verbose=False,
-            eps_abs=1e-10,
-            eps_rel=1e-10,
-            max_iter=50000,
-            polishing=True,
-        )
-        result = solver.solve(raise_error=False)
+        result = _solve(p, a_all, lower, upper, ACCURACY)
+        if result.info.status_polish != POLISHED:  # no exact active-set solution: ADMM's own
+            result = _solve(p, a_all, lower, upper, ACCURACY_UNPOLISHED)
     except (ValueError, osqp.OSQPException) as error:  # data OSQP refuses: no forces found
         return ForceQPResult(np.full((ns, 3), np.nan), float("inf"), f"OSQP error {error}")
     status = str(result.info.status)
@@ -103,3 +102,13 @@ def solve_force_qp(
     forces = result.x[:nf].reshape(ns, 3)
     residual = float(np.abs(a_base @ result.x[:nf] - base_rnea).max())
     return ForceQPResult(forces, residual, status)
+
+
+def _solve(p: sp.csc_matrix, a: sp.csc_matrix, lower: NDArray[np.float64],
+           upper: NDArray[np.float64], accuracy: float) -> Any:  # fmt: skip
+    solver = osqp.OSQP()
+    solver.setup(
+        p, np.zeros(p.shape[0]), a, lower, upper,
+        verbose=False, eps_abs=accuracy, eps_rel=accuracy, max_iter=50000, polishing=True,
+    )  # fmt: skip
+    return solver.solve(raise_error=False)
