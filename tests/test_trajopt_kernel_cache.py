@@ -92,3 +92,58 @@ def test_cache_folder_follows_the_environment(monkeypatch, tmp_path):
     monkeypatch.delenv("HEXOPT_CACHE_DIR")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     assert kernel_cache.cache_dir() == tmp_path / "xdg" / "hexopt" / "kernels"
+
+
+def _logging_compiler(tmp_path):
+    """A compiler command that logs when it starts and ends each kernel, then runs gcc; the
+    kernel named ``*slow*`` takes 1.5 s longer, one named ``*broken*`` fails."""
+    log = tmp_path / "compiler.log"
+    script = tmp_path / "cc"
+    script.write_text(
+        "#!/bin/sh\n"
+        'case "$*" in *--version*) exec gcc "$@";; esac\n'
+        'for arg; do case "$arg" in *.c) name=$(basename "$arg" .c);; esac; done\n'
+        f'echo "start $name $(date +%s.%N)" >> {log}\n'
+        'case "$name" in *slow*) sleep 1.5;; *broken*) echo "error: broken" >&2; exit 1;; esac\n'
+        'gcc "$@"; status=$?\n'
+        f'echo "end $name $(date +%s.%N)" >> {log}\n'
+        "exit $status\n"
+    )
+    script.chmod(0o755)
+    return str(script), log
+
+
+def _big_function(name):
+    x = ca.SX.sym("x", 3)
+    y = x
+    for _ in range(40):
+        y = ca.sin(y) * ca.cos(y[::-1]) + y
+    return ca.Function(name, [x], [y])
+
+
+def test_a_compiler_starts_as_soon_as_one_finishes_largest_first(monkeypatch, tmp_path):
+    """Two compilers at a time, the largest kernel first, and a third kernel starts when a
+    slot frees up, not when the whole first pair is done (the slow kernel still runs)."""
+    cc, log = _logging_compiler(tmp_path)
+    monkeypatch.setenv("CC", cc)
+    fast = [_function(name="hexopt_fast_a"), _function(name="hexopt_fast_b", power=2)]
+    kernels, built = compiled_functions([*fast, _big_function("hexopt_slow")], parallel=2)
+    assert sorted(built) == ["hexopt_fast_a", "hexopt_fast_b", "hexopt_slow"]
+    events = [line.split() for line in log.read_text().splitlines()]
+    starts = [name for kind, name, _ in events if kind == "start"]
+    assert "hexopt_slow" in starts[:2]  # given last, started first (both first two at once)
+    when = {(kind, name): float(t) for kind, name, t in events}
+    assert when[("end", starts[2])] < when[("end", "hexopt_slow")]
+    for kernel, fn in zip(kernels[:2], fast, strict=True):
+        _same(kernel, fn)
+
+
+def test_a_failed_compile_stops_the_others_and_leaves_no_files(monkeypatch, tmp_path, cache):
+    """One kernel's compiler error is one KernelBuildError naming it; the compiler still
+    running is stopped and no temporary build folder or library is left in the cache."""
+    cc, _ = _logging_compiler(tmp_path)
+    monkeypatch.setenv("CC", cc)
+    with pytest.raises(KernelBuildError, match="hexopt_broken.*error: broken"):
+        compiled_functions([_big_function("hexopt_slow_too"), _function(name="hexopt_broken")])
+    assert not [p for p in cache.iterdir() if p.name.startswith(".")]
+    assert not list(cache.glob("*.so"))

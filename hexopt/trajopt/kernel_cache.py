@@ -24,6 +24,7 @@ import functools
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -138,34 +139,89 @@ def _locked(path: Path) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def _start_build(function: ca.Function, entry: CacheEntry) -> tuple[subprocess.Popen, Path, Path]:
+def _start_build(function: ca.Function, entry: CacheEntry) -> _Build:
     """Generate the C code and start gcc on it (into a temporary name in the cache folder)."""
     work = Path(tempfile.mkdtemp(prefix=f".{entry.name}-", dir=entry.folder))
-    source = f"{entry.name}.c"
-    generator = ca.CodeGenerator(source, {"with_header": False})
-    generator.add(function)
-    generator.generate(str(work) + os.sep)
-    target = work / f"{entry.name}.so"
-    command = [compiler(), OPTIMISATION_FLAG, "-shared", "-fPIC", str(work / source), "-o",
-               str(target)]  # fmt: skip
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return process, work, target
-
-
-def _finish_build(process: subprocess.Popen, work: Path, target: Path, entry: CacheEntry) -> None:
     try:
-        _, err = process.communicate()
-        if process.returncode != 0:
-            raise KernelBuildError(
-                f"compiling kernel {entry.name} failed: {err.strip()[:400]}",
-                hint='use [trajopt] kernels = "sx" (the CasADi virtual machine)',
+        source = f"{entry.name}.c"
+        generator = ca.CodeGenerator(source, {"with_header": False})
+        generator.add(function)
+        generator.generate(str(work) + os.sep)
+        target = work / f"{entry.name}.so"
+        command = [compiler(), OPTIMISATION_FLAG, "-shared", "-fPIC", str(work / source), "-o",
+                   str(target)]  # fmt: skip
+        with open(work / "compiler.log", "w") as log:  # a file: a full pipe would stall gcc
+            # its own process group, so that stopping it stops the compiler proper (cc1) too
+            process = subprocess.Popen(
+                command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
             )
-        os.replace(target, entry.library)
-        digest = work / "digest"
-        digest.write_text(_sha256(entry.library))
-        os.replace(digest, entry.digest)
-    finally:
+    except BaseException:
         shutil.rmtree(work, ignore_errors=True)
+        raise
+    return _Build(process, work, target, entry, time.perf_counter())
+
+
+@dataclass
+class _Build:
+    """One running compiler process and where its library goes."""
+
+    process: subprocess.Popen
+    work: Path
+    target: Path
+    entry: CacheEntry
+    started: float
+
+    def finish(self) -> float:
+        """Move the library into the cache (after the compiler exited); its build time [s]."""
+        try:
+            if self.process.returncode != 0:
+                err = (self.work / "compiler.log").read_text(errors="replace")
+                raise KernelBuildError(
+                    f"compiling kernel {self.entry.name} failed: {err.strip()[:400]}",
+                    hint='use [trajopt] kernels = "sx" (the CasADi virtual machine)',
+                )
+            os.replace(self.target, self.entry.library)
+            digest = self.work / "digest"
+            digest.write_text(_sha256(self.entry.library))
+            os.replace(digest, self.entry.digest)
+            return time.perf_counter() - self.started
+        finally:
+            shutil.rmtree(self.work, ignore_errors=True)
+
+    def abandon(self) -> None:
+        """Stop the compiler (an error elsewhere, or Ctrl-C) and remove its files."""
+        if self.process.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(self.process.pid, signal.SIGKILL)
+            self.process.wait()
+        shutil.rmtree(self.work, ignore_errors=True)
+
+
+def _build_all(todo: list[tuple[ca.Function, CacheEntry]], parallel: int) -> dict[str, float]:
+    """Compile ``todo``, ``parallel`` compilers at a time, the largest kernels first.
+
+    A new compiler starts as soon as one finishes (the largest kernel, the exact interval
+    Hessian, takes most of the time: started first, it runs while the others share the other
+    slots). Returns each kernel's build time [s].
+    """
+    queue = sorted(todo, key=lambda pair: -pair[0].n_instructions())
+    running: list[_Build] = []
+    built: dict[str, float] = {}
+    try:
+        while queue or running:
+            while queue and len(running) < max(1, parallel):
+                running.append(_start_build(*queue.pop(0)))
+            done = [build for build in running if build.process.poll() is not None]
+            if not done:
+                time.sleep(0.05)
+                continue
+            for build in done:
+                running.remove(build)
+                built[build.entry.name] = build.finish()
+    finally:
+        for build in running:
+            build.abandon()
+    return built
 
 
 def _check(function: ca.Function, compiled: ca.Function) -> None:
@@ -204,19 +260,12 @@ def compiled_functions(
     folder = cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
     entries = [entry_for(f, folder) for f in functions]
-    built: dict[str, float] = {}
     missing = [(f, e) for f, e in zip(functions, entries) if not e.valid()]
     with contextlib.ExitStack() as stack:
         for _, entry in sorted(missing, key=lambda pair: pair[1].lock.name):
             stack.enter_context(_locked(entry.lock))
         todo = [(f, e) for f, e in missing if not e.valid()]  # another run may have built them
-        while todo:
-            batch, todo = todo[:parallel], todo[parallel:]
-            started = time.perf_counter()
-            running = [(_start_build(f, e), e) for f, e in batch]
-            for (process, work, target), entry in running:
-                _finish_build(process, work, target, entry)
-                built[entry.name] = time.perf_counter() - started
+        built = _build_all(todo, parallel)
     out = []
     for function, entry in zip(functions, entries):
         try:
