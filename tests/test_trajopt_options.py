@@ -33,6 +33,7 @@ def test_from_dict_reads_nested_weights():
         ({"weights": {"torque": -1.0}}, "trajopt.weights.torque"),
         ({"mu": True}, "trajopt.mu"),
         ({"linear_solver_ordering": "nested"}, "trajopt.linear_solver_ordering"),
+        ({"linear_solver_scaling": "mc64"}, "trajopt.linear_solver_scaling"),
         ({"linear_solver_threads": -1}, "trajopt.linear_solver_threads"),
         ({"linear_solver_threads": 1.0}, "trajopt.linear_solver_threads"),
     ],
@@ -66,3 +67,15 @@ def test_ordering_reaches_ipopt_as_mumps_pivot_order(name, code):
     settings = backend.settings(SimpleNamespace(derivatives=None), options)
     assert backend.plugin == "ipopt"
     assert settings["ipopt"]["mumps_pivot_order"] == code
+
+
+@pytest.mark.parametrize(("name", "codes"), [("none", (0, 0)), ("auto", (77, 7))])
+def test_scaling_reaches_ipopt_as_mumps_scaling(name, codes):
+    """linear_solver_scaling is passed to IPOPT as MUMPS's two scaling codes."""
+    from types import SimpleNamespace
+
+    from hexopt.trajopt.backends import backend_for
+
+    options = TrajoptOptions(linear_solver_scaling=name)
+    ipopt = backend_for(options).settings(SimpleNamespace(derivatives=None), options)["ipopt"]
+    assert (ipopt["mumps_scaling"], ipopt["mumps_permuting_scaling"]) == codes

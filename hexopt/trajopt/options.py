@@ -23,6 +23,9 @@ KERNELS = ("compiled", "sx")
 HESSIANS = ("gauss_newton_then_exact", "exact", "gauss_newton", "limited_memory")
 #: MUMPS fill-reducing orderings by name (IPOPT's ``mumps_pivot_order``); ``auto`` lets MUMPS pick.
 MUMPS_ORDERINGS = {"amd": 0, "amf": 2, "scotch": 3, "pord": 4, "metis": 5, "qamd": 6, "auto": 7}
+#: MUMPS's scaling of the KKT matrix by name: IPOPT's ``(mumps_scaling,
+#: mumps_permuting_scaling)``; ``auto`` is IPOPT's default (MUMPS chooses).
+MUMPS_SCALINGS = {"none": (0, 0), "auto": (77, 7)}
 
 
 def _check_numbers(table: Any, prefix: str, zero_allowed: bool) -> None:
@@ -104,6 +107,12 @@ class TrajoptOptions:
             (default), ``"qamd"``, ``"amf"``, ``"pord"``, ``"scotch"``, ``"metis"`` (the last two
             only if this MUMPS has them) or ``"auto"`` (MUMPS chooses). On the shipped problems
             ``amd`` took fewer IPOPT iterations than ``auto`` (``hexopt bench problems``).
+        linear_solver_scaling: MUMPS's scaling of the KKT matrix before each factorisation:
+            ``"none"`` (default) or ``"auto"`` (IPOPT's default: MUMPS computes one). The
+            variables are scaled already (``variable_scaling``): on the 13 shipped problems the
+            two take the same iterations to the same objective (to 1e-11) and ``none`` 0.93 of
+            the solve's CPU time (2026-12-22, ``hexopt bench problems --baseline
+            linear_solver_scaling=auto``).
         linear_solver_threads: Threads of the BLAS under the solver's linear algebra (the
             OpenBLAS that ships with CasADi, used by MUMPS): 1 (default) or more; 0 leaves
             OpenBLAS's own choice (one per core). MUMPS's fronts here are small (a few hundred
@@ -199,6 +208,7 @@ class TrajoptOptions:
     qp_solver: str = "qpoases"
     linear_solver: str = "mumps"
     linear_solver_ordering: str = "amd"
+    linear_solver_scaling: str = "none"
     linear_solver_threads: int = 1
     knots_per_phase: int = 6
     dynamics: str = "full"
@@ -240,6 +250,7 @@ class TrajoptOptions:
         _choice("qp_solver", self.qp_solver, QP_SOLVERS)
         _choice("linear_solver", self.linear_solver, LINEAR_SOLVERS)
         _choice("linear_solver_ordering", self.linear_solver_ordering, tuple(MUMPS_ORDERINGS))
+        _choice("linear_solver_scaling", self.linear_solver_scaling, tuple(MUMPS_SCALINGS))
         _choice("dynamics", self.dynamics, DYNAMICS)
         _choice("kernels", self.kernels, KERNELS)
         _choice("hessian", self.hessian, HESSIANS)
@@ -356,6 +367,7 @@ _FIELD_TYPES: dict[str, tuple[type, ...]] = {
     "qp_solver": (str,),
     "linear_solver": (str,),
     "linear_solver_ordering": (str,),
+    "linear_solver_scaling": (str,),
     "linear_solver_threads": (int,),
     "knots_per_phase": (int,),
     "dynamics": (str,),

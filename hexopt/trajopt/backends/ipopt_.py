@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from hexopt.trajopt.backends.backend import Backend, Capabilities
-from hexopt.trajopt.options import MUMPS_ORDERINGS, TrajoptOptions
+from hexopt.trajopt.options import MUMPS_ORDERINGS, MUMPS_SCALINGS, TrajoptOptions
 
 
 class IpoptBackend(Backend):
@@ -23,6 +23,7 @@ class IpoptBackend(Backend):
     def settings(self, nlp: Any, options: TrajoptOptions) -> dict[str, Any]:
         """IPOPT settings: tolerances, MUMPS and its ordering, the Hessian choice."""
         quasi_newton = options.hessian == "limited_memory"
+        scaling, permuting_scaling = MUMPS_SCALINGS[options.linear_solver_scaling]
         return (nlp.derivatives or {}) | {
             "ipopt": {
                 "hessian_approximation": "limited-memory" if quasi_newton else "exact",
@@ -32,6 +33,8 @@ class IpoptBackend(Backend):
                 "constr_viol_tol": options.constraint_tolerance,
                 "linear_solver": options.linear_solver,
                 "mumps_pivot_order": MUMPS_ORDERINGS[options.linear_solver_ordering],
+                "mumps_scaling": scaling,
+                "mumps_permuting_scaling": permuting_scaling,
                 "mu_strategy": "adaptive",
                 "sb": "yes",
             }
