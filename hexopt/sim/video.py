@@ -20,6 +20,9 @@ from hexopt.sim.model import SimModel
 FPS = 12.0
 MAX_FRAMES = 90
 SIZE = (320, 480)  # (height, width) [px]
+#: Multisample anti-aliasing off: under the 256-colour GIF palette the edges look the same, and
+#: on a software GL (EGL without a GPU) a frame takes 88 ms instead of 136 ms.
+OFFSCREEN_SAMPLES = 0
 
 
 def _frame_indices(t: np.ndarray, fps: float, max_frames: int) -> np.ndarray:
@@ -31,7 +34,12 @@ def _mujoco_frames(sim: SimModel, result: Any, indices: np.ndarray) -> list[Any]
     from PIL import Image
 
     height, width = SIZE
-    renderer = mujoco.Renderer(sim.model, height=height, width=width)
+    quality = sim.model.vis.quality
+    samples, quality.offsamples = quality.offsamples, OFFSCREEN_SAMPLES
+    try:
+        renderer = mujoco.Renderer(sim.model, height=height, width=width)
+    finally:
+        quality.offsamples = samples
     try:
         data = sim.make_data()
         camera = mujoco.MjvCamera()

@@ -188,6 +188,8 @@ def render_animation(
                         f"t = {times[k]:.2f} s" + (f"  (×{speedup:.1f})" if speedup > 1.05 else "")
                     )
                     writer.grab_frame()
+                    if k == 0:  # the layout of the first frame for all: a steady picture, and
+                        fig.set_layout_engine("none")  # 3-D axes drawn once a frame, not twice
 
         result = write_atomic(path, write)
     return result
