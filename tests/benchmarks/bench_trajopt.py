@@ -4,8 +4,8 @@ IPOPT levers: each ``--levers`` entry (``KERNELS:HESSIAN``, optionally followed 
 ``:KEY=VALUE`` changes of other ``[trajopt]`` options, e.g.
 ``compiled:exact:linear_solver_threads=0`` or ``compiled:exact:variable_scales.force=0.5``
 (a dotted key sets a nested table); the first is the baseline, by default the path
-before this work: the SX virtual machine, the exact Hessian, OpenBLAS's own thread count and
-unscaled variables)
+before this work: the SX virtual machine, the exact Hessian, OpenBLAS's own thread count,
+unscaled variables and MUMPS's own scaling)
 is solved in its own forked process, the entries alternating for ``--rounds`` rounds so that
 all see the same machine. Per lever: iterations, solve time (wall and process CPU), the part
 spent in the NLP functions and the solver's own part, convergence and verification of the
@@ -31,11 +31,13 @@ from typing import Any
 DESCRIPTION = "whole-body NLP: 8-step Snake Monster tripod walk on rough terrain, levers, solvers"
 SOLVER_CHOICES = ("ipopt", "fatrop", "sqpmethod/qpoases", "sqpmethod/osqp", "sqpmethod/hpipm")
 #: The first is the baseline: the NLP before issue #13 (SX kernels, unscaled variables,
-#: OpenBLAS's own threads, limits at the knots only).
+#: OpenBLAS's own threads, MUMPS's own scaling, limits at the knots only).
 DEFAULT_LEVERS = (
-    "sx:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
-    "compiled:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0,"
-    "compiled:exact:dynamics_samples=0,"
+    "sx:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0"
+    ":linear_solver_scaling=auto,"
+    "compiled:exact:linear_solver_threads=0:variable_scaling=False:dynamics_samples=0"
+    ":linear_solver_scaling=auto,"
+    "compiled:exact:dynamics_samples=0:linear_solver_scaling=auto,"
     "compiled:exact,"
     "compiled:gauss_newton_then_exact,"
     "compiled:gauss_newton_then_exact:dynamics_samples=2,"
