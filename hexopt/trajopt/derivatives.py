@@ -61,8 +61,7 @@ def _casadi_matrix(matrix: sps.csc_matrix) -> ca.DM:
     second for the Hessian's summing matrix of the default problem); Python lists take 1/15 of
     that.
     """
-    matrix = sps.csc_matrix(matrix)
-    matrix.sort_indices()
+    matrix = sps.csc_matrix(matrix).sorted_indices()  # a copy: the caller's matrix stays
     sparsity = ca.Sparsity(
         matrix.shape[0], matrix.shape[1], matrix.indptr.tolist(), matrix.indices.tolist()
     )
